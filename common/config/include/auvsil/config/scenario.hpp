@@ -1,0 +1,87 @@
+// The scenario file (DESIGN.md "Scenario YAML"): terrain, start, mission, CAS
+// parameters, current, time limit and seed, plus optional per-process blocks.
+// Loaded once, validated, degrees converted to radians; terrain paths resolved
+// relative to the scenario file.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "auvsil/config/yaml.hpp"
+
+namespace auvsil::config {
+
+struct TerrainSpec {
+  std::string bottom_path;  // absolute path of the bottom .asc grid ("" with a generator)
+  std::optional<std::string> ice_path;  // absolute path of the ice-underside .asc grid
+  std::optional<YAML::Node> generator;  // a `generator` block (Python tools expand it to files)
+};
+
+struct StartPose {
+  double north_m = 0.0;
+  double east_m = 0.0;
+  double depth_m = 0.0;
+  double heading_rad = 0.0;
+  double speed_mps = 0.0;
+};
+
+struct Waypoint {
+  double north_m = 0.0;
+  double east_m = 0.0;
+  double altitude_m = 0.0;  // altitude reference of the leg that ends here
+};
+
+// CAS parameters (thesis table 11.1 defaults).
+struct CasParams {
+  bool enabled = true;
+  double critical_distance_m = 10.0;
+  double min_surface_distance_m = 15.0;
+  double reflexive_backtrack_m = 30.0;
+  double reflexive_climb_m = 30.0;
+  double edge_distance_m = 20.0;
+};
+
+struct Current {
+  double north_mps = 0.0;
+  double east_mps = 0.0;
+};
+
+// Replaces guidance by reference steps (thesis autopilot test, chapter 5).
+struct ReferenceStep {
+  double t_s = 0.0;
+  double yaw_rad = 0.0;
+  double pitch_rad = 0.0;
+  double roll_rad = 0.0;
+};
+
+struct Scenario {
+  std::string file;  // absolute path of the scenario file
+  std::string dir;   // its folder
+  std::string name;
+  TerrainSpec terrain;
+  StartPose start;
+  std::vector<Waypoint> waypoints;
+  CasParams cas;
+  Current current;
+  double max_time_s = 600.0;
+  uint64_t seed = 1;
+  std::string autopilot =
+      "lq_torque_alloc";  // lq_rudder | lq_torque_alloc | lq_integral_roll | feedback_linearization
+  std::string autopilot_priority = "roll";  // roll | pitch_yaw
+  std::vector<ReferenceStep> reference_steps;
+  // Optional per-process override blocks ("plant", "sonar", "gnc"); absent = empty.
+  std::optional<Node> block(const std::string& process) const;
+
+  YAML::Node raw;  // the whole document
+};
+
+// Loads and validates a scenario file; throws ConfigError naming file and key.
+Scenario load_scenario(const std::string& path);
+
+// The repo's config folder: $AUVSIL_CONFIG_DIR, else <repo>/config found
+// from the executable's location (<repo>/build/<preset>/bin/...), else ./config.
+std::string default_config_dir();
+
+}  // namespace auvsil::config

@@ -1,0 +1,11 @@
+# auvsil_math: rotations, angle wrapping, Riccati/LQR and pole placement.
+file(GLOB _math_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+if(_math_src)
+  add_library(auvsil_math STATIC ${_math_src})
+  target_include_directories(auvsil_math PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(auvsil_math PUBLIC Eigen3::Eigen)
+else()
+  add_library(auvsil_math INTERFACE)
+  target_include_directories(auvsil_math INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(auvsil_math INTERFACE Eigen3::Eigen)
+endif()

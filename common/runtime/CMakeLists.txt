@@ -1,0 +1,17 @@
+# auvsil_runtime: the node runtime (lockstep driver, clock master, bus URLs, node main).
+add_library(auvsil_runtime STATIC
+  src/node.cpp src/cli.cpp src/bus.cpp src/driver.cpp src/master.cpp src/main.cpp src/host.cpp
+  ${AUVSIL_LCM_DOCS_CPP})
+target_include_directories(auvsil_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(auvsil_runtime PUBLIC auvsil_lcmtypes auvsil_config Threads::Threads)
+
+# The clock master process.
+add_executable(auvsil_clock src/clock_main.cpp)
+target_link_libraries(auvsil_clock PRIVATE auvsil_runtime)
+
+# A small configurable participant for the runtime's tests and benchmarks.
+add_library(auvsil_testnode_lib STATIC src/testnode.cpp)
+target_include_directories(auvsil_testnode_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(auvsil_testnode_lib PUBLIC auvsil_runtime)
+add_executable(auvsil_testnode src/testnode_main.cpp)
+target_link_libraries(auvsil_testnode PRIVATE auvsil_testnode_lib)

@@ -1,0 +1,218 @@
+// The node runtime: a node declares its inputs, outputs and rate; the runtime
+// wires them to LCM, runs the node's step() on simulated time in lockstep with
+// the clock master (or paced by the wall clock) and acknowledges each tick.
+//
+// Determinism rule (DESIGN.md "Time"): at tick k a node sees, on each input,
+// only messages stamped with earlier ticks (utime < t_k); for a required input
+// it waits until the message from the publisher's latest tick before k has
+// arrived. Outputs are stamped with t_k. The same code runs a node as its own
+// process on udpm:// or, with others, inside one process on memq://.
+//
+// Scheduling: a node of rate R runs at every tick k with k % (base_rate / R) == 0,
+// from tick 0. An output of rate R' is "due" at ticks k % (base_rate / R') == 0.
+// CONTRACT for required inputs: a publisher publishes each of its periodic
+// outputs at every tick it is due, from tick 0 on (publish a neutral or
+// "unknown" message when it has nothing yet), because subscribers that declared
+// the channel Need::kRequired wait for exactly those stamps.
+//
+// A node's life: constructor (declare inputs/outputs only: no files, cheap, so
+// --interface works without a scenario) -> configure(args) (load config,
+// validate; throw ConfigError on bad input) -> step(ctx) every period ->
+// finish() when the run stops.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <lcm/lcm-cpp.hpp>
+
+#include "auvsil/runtime/errors.hpp"
+
+namespace auvsil::runtime {
+
+// Simulated time of the tick being computed.
+struct TickContext {
+  int64_t tick = 0;            // tick index k
+  int64_t utime_us = 0;        // t_k [us]
+  int64_t tick_period_us = 0;  // base tick period [us]
+  int64_t step_period_us = 0;  // this node's period [us]
+  bool realtime = false;       // paced by the wall clock: inputs may be late
+  double t_s() const { return 1e-6 * static_cast<double>(utime_us); }
+  double dt_s() const { return 1e-6 * static_cast<double>(step_period_us); }
+  // True when an output or activity of rate_hz is due at this tick.
+  bool due(double rate_hz) const;
+};
+
+// How a node depends on an input channel.
+enum class Need {
+  kRequired,  // periodic from a lockstep participant at rate_hz: wait for the latest stamp before
+              // t_k
+  kLatest,    // sporadic or optional: use whatever has arrived stamped before t_k, never wait
+};
+
+struct ChannelSpec {
+  std::string channel;    // e.g. "STATE_TRUTH"
+  std::string type;       // e.g. "vehicle_state_t"
+  bool subscribe = true;  // true: input, false: output
+  double rate_hz = 0.0;   // nominal rate; 0 = sporadic
+  Need need = Need::kLatest;
+  std::string what;  // one line: what the node does with it
+};
+
+namespace detail {
+class InputSlot {
+ public:
+  virtual ~InputSlot() = default;
+  virtual void receive(const lcm::ReceiveBuffer* rbuf) = 0;
+  // Moves every message stamped before utime_us into view (appending to
+  // fresh()); true when the expected stamp (or a later one) is in view.
+  virtual bool advance_to(int64_t utime_us, int64_t expected_us) = 0;
+  virtual void clear_fresh() = 0;
+  ChannelSpec spec;
+  int64_t stamp_in_view_us = -1;  // stamp of the message in view, -1 = none yet
+  uint64_t received = 0;
+  uint64_t decode_errors = 0;
+};
+class OutputSlot {
+ public:
+  virtual ~OutputSlot() = default;
+  ChannelSpec spec;
+  lcm::LCM* lcm = nullptr;
+  int64_t utime_us = 0;  // stamp given to messages published during the current step
+  uint64_t published = 0;
+};
+}  // namespace detail
+
+// An input channel as the node sees it during step().
+template <class T>
+class Input : public detail::InputSlot {
+ public:
+  bool has() const { return latest_.has_value(); }
+  const T& latest() const { return *latest_; }  // precondition: has()
+  int64_t latest_utime_us() const { return stamp_in_view_us; }
+  // Every message that came into view for this step, oldest first (for
+  // sporadic channels such as FAULTS).
+  const std::vector<T>& fresh() const { return fresh_; }
+
+  void receive(const lcm::ReceiveBuffer* rbuf) override {
+    T msg;
+    if (msg.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) < 0) {
+      ++decode_errors;
+      return;
+    }
+    ++received;
+    pending_.push_back(std::move(msg));
+  }
+  bool advance_to(int64_t utime_us, int64_t expected_us) override {
+    for (auto it = pending_.begin(); it != pending_.end();) {
+      if (it->utime < utime_us) {
+        if (it->utime >= stamp_in_view_us) {
+          stamp_in_view_us = it->utime;
+          latest_ = *it;
+        }
+        fresh_.push_back(std::move(*it));
+        it = pending_.erase(it);
+      } else {
+        ++it;
+      }
+    }
+    return expected_us < 0 || stamp_in_view_us >= expected_us;
+  }
+  void clear_fresh() override { fresh_.clear(); }
+
+ private:
+  std::optional<T> latest_;
+  std::vector<T> fresh_;
+  std::deque<T> pending_;
+};
+
+// An output channel. publish() stamps the message with the current tick.
+template <class T>
+class Output : public detail::OutputSlot {
+ public:
+  void publish(T& msg) {
+    msg.utime = utime_us;
+    lcm->publish(spec.channel, &msg);
+    ++published;
+  }
+};
+
+class NodeBase {
+ public:
+  NodeBase(std::string name, double rate_hz, std::string description);
+  virtual ~NodeBase();
+  NodeBase(const NodeBase&) = delete;
+  NodeBase& operator=(const NodeBase&) = delete;
+
+  const std::string& name() const { return name_; }
+  double rate_hz() const { return rate_hz_; }
+  const std::string& description() const { return description_; }
+  // Renames the participant (several test nodes of one binary in one run).
+  void set_name(std::string name) { name_ = std::move(name); }
+
+  // Node-specific command-line options, for --help: pairs of "--key VALUE"
+  // and a one-line description.
+  virtual std::vector<std::pair<std::string, std::string>> options() const { return {}; }
+  // Load configuration. args holds every "--key value" of the command line
+  // (keys without the dashes; flags map to "true"), "scenario" when --scenario
+  // was given, and always "config_dir". Throw ConfigError on any bad value.
+  virtual void configure(const std::map<std::string, std::string>& args) { (void)args; }
+  // One period of work at simulated time ctx.utime_us.
+  virtual void step(const TickContext& ctx) = 0;
+  // The run is over (stop command, or the node asked to end it).
+  virtual void finish() {}
+
+  // Ask the clock master to end the run normally after this tick
+  // ("mission complete", "collided with bottom").
+  void request_end(std::string reason) { end_reason_ = std::move(reason); }
+  const std::optional<std::string>& end_request() const { return end_reason_; }
+
+  std::vector<ChannelSpec> interface() const;
+
+ protected:
+  // Inputs and outputs are declared in the constructor (so --interface lists
+  // them) or, when they depend on options, in configure().
+  void set_rate_hz(double rate_hz) { rate_hz_ = rate_hz; }
+  template <class T>
+  Input<T>& add_input(const std::string& channel, double rate_hz, Need need,
+                      const std::string& what) {
+    auto slot = std::make_unique<Input<T>>();
+    slot->spec = {channel, T::getTypeName(), true, rate_hz, need, what};
+    auto& ref = *slot;
+    inputs_.push_back(std::move(slot));
+    return ref;
+  }
+  template <class T>
+  Output<T>& add_output(const std::string& channel, double rate_hz, const std::string& what) {
+    auto slot = std::make_unique<Output<T>>();
+    slot->spec = {channel, T::getTypeName(), false, rate_hz, Need::kLatest, what};
+    auto& ref = *slot;
+    outputs_.push_back(std::move(slot));
+    return ref;
+  }
+
+ private:
+  friend class NodeDriver;
+  std::string name_;
+  double rate_hz_;
+  std::string description_;
+  std::optional<std::string> end_reason_;
+  std::vector<std::unique_ptr<detail::InputSlot>> inputs_;
+  std::vector<std::unique_ptr<detail::OutputSlot>> outputs_;
+};
+
+using NodeFactory = std::function<std::unique_ptr<NodeBase>()>;
+
+// The whole main() of a node binary: parses the common options (--url,
+// --scenario, --config-dir, --realtime, timeouts, --help, --interface) and the
+// node's own, configures the node and drives it until the run stops.
+// Returns the exit code (0 normal stop, 1 error, 2 bad arguments/config).
+int run_node_main(int argc, char** argv, const NodeFactory& factory);
+
+}  // namespace auvsil::runtime

@@ -1,0 +1,171 @@
+#include <unistd.h>
+
+#include <cstdio>
+#include <sstream>
+
+#include "auvsil/runtime/lockstep.hpp"
+
+namespace auvsil::runtime {
+
+namespace {
+double seconds(WallClock::duration d) {
+  return std::chrono::duration<double>(d).count();
+}
+}  // namespace
+
+NodeDriver::NodeDriver(NodeBase& node, lcm::LCM& lcm, DriverOptions options)
+    : node_(node), lcm_(lcm), options_(options) {
+  subs_.push_back(lcm_.subscribe(kClockChannel, &NodeDriver::on_clock, this));
+  for (auto& in : node_.inputs_) {
+    detail::InputSlot* slot = in.get();
+    subs_.push_back(lcm_.subscribeFunction(
+        in->spec.channel,
+        +[](const lcm::ReceiveBuffer* rbuf, const std::string&, detail::InputSlot* s) {
+          s->receive(rbuf);
+        },
+        slot));
+  }
+  for (auto& out : node_.outputs_) out->lcm = &lcm_;
+  last_clock_ = WallClock::now();
+}
+
+NodeDriver::~NodeDriver() {
+  for (auto* s : subs_) lcm_.unsubscribe(s);
+}
+
+void NodeDriver::on_clock(const lcm::ReceiveBuffer*, const std::string&, const sim_clock_t* msg) {
+  const auto now = WallClock::now();
+  last_clock_ = now;
+  if (state_ == State::kStopped || state_ == State::kFailed) return;
+  if (msg->command == sim_clock_t::COMMAND_STOP) {
+    state_ = State::kStopped;
+    stop_reason_ = msg->reason;
+    node_.finish();
+    return;
+  }
+  if (state_ == State::kJoining) {
+    try {
+      tick_period_us_ = msg->tick_period_us;
+      my_period_ticks_ = period_ticks(node_.rate_hz(), tick_period_us_, node_.name());
+      for (auto& in : node_.inputs_) {
+        input_period_ticks_.push_back(
+            in->spec.need == Need::kRequired
+                ? period_ticks(in->spec.rate_hz, tick_period_us_,
+                               node_.name() + " input " + in->spec.channel)
+                : 0);
+      }
+    } catch (const std::exception& e) {
+      fail(e.what());
+      return;
+    }
+    state_ = State::kRunning;
+  }
+  realtime_ = msg->mode == sim_clock_t::MODE_REALTIME;
+  if (msg->tick % my_period_ticks_ != 0) return;
+  if (pending_tick_ && !realtime_) {
+    fail("tick " + std::to_string(msg->tick) + " arrived before tick " +
+         std::to_string(*pending_tick_) + " was computed");
+    return;
+  }
+  pending_tick_ = msg->tick;  // realtime: a step still waiting is overtaken
+  pending_since_ = now;
+  try_step(now);
+}
+
+void NodeDriver::try_step(WallClock::time_point now) {
+  const int64_t tick = *pending_tick_;
+  const int64_t t_us = tick * tick_period_us_;
+  bool ready = true;
+  std::string missing;
+  int64_t missing_stamp = -1;
+  for (size_t i = 0; i < node_.inputs_.size(); ++i) {
+    auto& in = *node_.inputs_[i];
+    const int64_t expected = (input_period_ticks_[i] > 0 && !realtime_)
+                                 ? expected_stamp_us(tick, input_period_ticks_[i], tick_period_us_)
+                                 : -1;
+    if (!in.advance_to(t_us, expected)) {
+      ready = false;
+      missing = in.spec.channel;
+      missing_stamp = expected;
+    }
+  }
+  if (!ready) {
+    if (seconds(now - pending_since_) > options_.input_timeout_s) {
+      std::ostringstream s;
+      s << "waited " << options_.input_timeout_s << " s for " << missing << " stamped "
+        << missing_stamp << " us (needed for tick " << tick << "); is its publisher alive?";
+      fail(s.str());
+    }
+    return;
+  }
+  for (auto& out : node_.outputs_) out->utime_us = t_us;
+  TickContext ctx;
+  ctx.tick = tick;
+  ctx.utime_us = t_us;
+  ctx.tick_period_us = tick_period_us_;
+  ctx.step_period_us = my_period_ticks_ * tick_period_us_;
+  ctx.realtime = realtime_;
+  const auto t0 = WallClock::now();
+  try {
+    node_.step(ctx);
+  } catch (const std::exception& e) {
+    fail("step at t=" + std::to_string(ctx.t_s()) + " s failed: " + e.what());
+    return;
+  }
+  const int64_t compute_us =
+      std::chrono::duration_cast<std::chrono::microseconds>(WallClock::now() - t0).count();
+  for (auto& in : node_.inputs_) in->clear_fresh();
+  ++steps_;
+  if (node_.end_request()) {
+    ack(tick_ack_t::STATUS_END_RUN, *node_.end_request(), compute_us);
+  } else {
+    ack(tick_ack_t::STATUS_OK, "", compute_us);
+  }
+  pending_tick_.reset();
+}
+
+void NodeDriver::ack(int8_t status, const std::string& reason, int64_t compute_us) {
+  tick_ack_t a;
+  a.tick = pending_tick_.value_or(-1);
+  a.utime = a.tick < 0 ? 0 : a.tick * tick_period_us_;
+  a.node = node_.name();
+  a.status = status;
+  a.reason = reason;
+  a.compute_us = compute_us;
+  lcm_.publish(kAckChannel, &a);
+}
+
+void NodeDriver::fail(const std::string& why) {
+  state_ = State::kFailed;
+  failure_ = why;
+  std::fprintf(stderr, "[%s] error: %s\n", node_.name().c_str(), why.c_str());
+  ack(tick_ack_t::STATUS_ERROR, why, 0);
+  pending_tick_.reset();
+}
+
+void NodeDriver::poll(WallClock::time_point now) {
+  switch (state_) {
+    case State::kJoining:
+      if (seconds(now - last_join_) >= options_.join_interval_s) {
+        node_join_t j;
+        j.utime = 0;
+        j.node = node_.name();
+        j.rate_hz = node_.rate_hz();
+        j.pid = static_cast<int32_t>(::getpid());
+        lcm_.publish(kJoinChannel, &j);
+        last_join_ = now;
+      }
+      [[fallthrough]];
+    case State::kRunning:
+      if (pending_tick_) try_step(now);
+      if (state_ != State::kFailed && seconds(now - last_clock_) > options_.clock_timeout_s) {
+        fail("no SIM_CLOCK from the clock master for " + std::to_string(options_.clock_timeout_s) +
+             " s");
+      }
+      break;
+    default:
+      break;
+  }
+}
+
+}  // namespace auvsil::runtime

@@ -1,0 +1,161 @@
+// Unit tests of the node runtime's pieces: rates, stamps, bus URLs, options,
+// input buffering, config getters.
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "auvsil/config/scenario.hpp"
+#include "auvsil/runtime/bus.hpp"
+#include "auvsil/runtime/cli.hpp"
+#include "auvsil/runtime/lockstep.hpp"
+#include "auvsil/test_value_t.hpp"
+
+using namespace auvsil::runtime;
+
+TEST(Rates, PeriodTicksDividesBaseRate) {
+  EXPECT_EQ(period_ticks(50.0, 20000, "x"), 1);
+  EXPECT_EQ(period_ticks(10.0, 20000, "x"), 5);
+  EXPECT_EQ(period_ticks(5.0, 20000, "x"), 10);
+  EXPECT_THROW(period_ticks(30.0, 20000, "x"), ConfigError);   // 50/30 not whole
+  EXPECT_THROW(period_ticks(100.0, 20000, "x"), ConfigError);  // faster than the tick
+  EXPECT_THROW(period_ticks(0.0, 20000, "x"), ConfigError);
+  EXPECT_THROW(period_ticks(std::nan(""), 20000, "x"), ConfigError);
+}
+
+TEST(Rates, ExpectedStampIsLatestPublisherTickBeforeK) {
+  // Publisher every tick: at tick k the latest earlier stamp is k-1.
+  EXPECT_EQ(expected_stamp_us(0, 1, 20000), -1);
+  EXPECT_EQ(expected_stamp_us(1, 1, 20000), 0);
+  EXPECT_EQ(expected_stamp_us(7, 1, 20000), 6 * 20000);
+  // Publisher every 5th tick (10 Hz): ticks 0, 5, 10, ...
+  EXPECT_EQ(expected_stamp_us(5, 5, 20000), 0);  // its tick-5 message is not earlier
+  EXPECT_EQ(expected_stamp_us(6, 5, 20000), 5 * 20000);
+  EXPECT_EQ(expected_stamp_us(10, 5, 20000), 5 * 20000);
+  EXPECT_EQ(expected_stamp_us(11, 5, 20000), 10 * 20000);
+}
+
+TEST(Bus, RefusesTtlAboveZeroAndNonMulticast) {
+  EXPECT_NO_THROW(check_bus_url("udpm://239.255.76.3:7667?ttl=0"));
+  EXPECT_NO_THROW(check_bus_url("memq://"));
+  EXPECT_THROW(check_bus_url("udpm://239.255.76.3:7667?ttl=1"), ConfigError);
+  EXPECT_THROW(check_bus_url("udpm://239.255.76.3:7667"), ConfigError);
+  EXPECT_THROW(check_bus_url("udpm://10.0.0.1:7667?ttl=0"), ConfigError);
+  EXPECT_THROW(check_bus_url("tcpq://localhost:7700"), ConfigError);
+  for (int i = 0; i < 20; ++i) EXPECT_NO_THROW(check_bus_url(random_bus_url()));
+}
+
+TEST(Cli, ParsesAndRefusesBadArguments) {
+  std::vector<OptionSpec> specs = {{"rate", "HZ", ""}, {"help", "", ""}};
+  auto parse = [&](std::vector<std::string> words) {
+    std::vector<char*> argv{const_cast<char*>("prog")};
+    for (auto& w : words) argv.push_back(w.data());
+    return parse_args(static_cast<int>(argv.size()), argv.data(), specs);
+  };
+  auto a = parse({"--rate", "10", "--help"});
+  EXPECT_EQ(a.at("rate"), "10");
+  EXPECT_TRUE(arg_flag(a, "help"));
+  EXPECT_EQ(parse({"--rate=5"}).at("rate"), "5");
+  EXPECT_THROW(parse({"--bogus", "1"}), ConfigError);
+  EXPECT_THROW(parse({"--rate"}), ConfigError);
+  EXPECT_THROW(parse({"stray"}), ConfigError);
+  EXPECT_THROW(parse({"--rate", "1", "--rate", "2"}), ConfigError);
+  EXPECT_THROW(arg_number({{"rate", "abc"}}, "rate", 0, 0, 100), ConfigError);
+  EXPECT_THROW(arg_number({{"rate", "1e9"}}, "rate", 0, 0, 100), ConfigError);
+  EXPECT_THROW(arg_number({{"rate", "nan"}}, "rate", 0, 0, 100), ConfigError);
+  EXPECT_DOUBLE_EQ(arg_number({{"rate", "2.5"}}, "rate", 0, 0, 100), 2.5);
+}
+
+namespace {
+lcm::ReceiveBuffer buffer_of(auvsil::test_value_t& m, std::vector<uint8_t>& bytes) {
+  bytes.resize(m.getEncodedSize());
+  m.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+  lcm::ReceiveBuffer rb{};
+  rb.data = bytes.data();
+  rb.data_size = static_cast<uint32_t>(bytes.size());
+  return rb;
+}
+}  // namespace
+
+TEST(Input, ReleasesOnlyMessagesStampedBeforeTheTick) {
+  Input<auvsil::test_value_t> in;
+  std::vector<uint8_t> bytes;
+  for (int64_t t : {0, 20000, 40000}) {
+    auvsil::test_value_t m;
+    m.utime = t;
+    m.value = t / 1000;
+    auto rb = buffer_of(m, bytes);
+    in.receive(&rb);
+  }
+  EXPECT_FALSE(in.has());
+  EXPECT_TRUE(in.advance_to(40000, 20000));  // tick 2 expects the tick-1 stamp
+  EXPECT_EQ(in.latest().value, 20);          // the tick-2 message stays hidden
+  EXPECT_EQ(in.fresh().size(), 2u);
+  in.clear_fresh();
+  EXPECT_FALSE(in.advance_to(40000, 40000));  // waiting for a stamp not yet released
+  EXPECT_TRUE(in.advance_to(60000, 40000));
+  EXPECT_EQ(in.latest().value, 40);
+  // A corrupt message is counted, not delivered.
+  uint8_t junk[5] = {1, 2, 3, 4, 5};
+  lcm::ReceiveBuffer rb{};
+  rb.data = junk;
+  rb.data_size = 5;
+  in.receive(&rb);
+  EXPECT_EQ(in.decode_errors, 1u);
+}
+
+TEST(ConfigYaml, NamesFileKeyAndRange) {
+  const std::string path = ::testing::TempDir() + "/bad.yaml";
+  std::ofstream(path) << "a: 5\nb: .nan\nc: [1, 2]\nd: word\n";
+  auto n = auvsil::config::Node::load_file(path);
+  EXPECT_DOUBLE_EQ(n.number("a", 0, 10), 5.0);
+  try {
+    n.number("a", 0, 1);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("key a"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("[0, 1]"), std::string::npos);
+  }
+  EXPECT_THROW(n.number("b", -1e9, 1e9), ConfigError);  // NaN refused
+  EXPECT_THROW(n.number("d", 0, 1), ConfigError);
+  EXPECT_THROW(n.number("missing", 0, 1), ConfigError);
+  EXPECT_THROW(n.numbers("c", 3, 0, 10), ConfigError);
+  EXPECT_THROW(n.choice("d", {"x", "y"}), ConfigError);
+  EXPECT_THROW(n.only_keys({"a", "b", "c"}), ConfigError);
+  std::ofstream(path) << "a: [unclosed\n";
+  EXPECT_THROW(auvsil::config::Node::load_file(path), ConfigError);
+}
+
+TEST(Scenario, LoadsAndValidates) {
+  const std::string dir = ::testing::TempDir();
+  std::ofstream(dir + "/flat.asc") << "ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 10\n"
+                                   << "-50 -50\n-50 -50\n";
+  const std::string good = dir + "/good.yaml";
+  std::ofstream(good)
+      << "name: t\nterrain: {bottom: flat.asc}\n"
+      << "start: {north_m: 0, east_m: 0, depth_m: 20, heading_deg: 90, speed_mps: 2}\n"
+      << "waypoints: [{north_m: 100, east_m: 0, altitude_m: 20}]\n"
+      << "cas: {critical_distance_m: 8}\nseed: 7\n";
+  auto s = auvsil::config::load_scenario(good);
+  EXPECT_EQ(s.name, "t");
+  EXPECT_NEAR(s.start.heading_rad, M_PI / 2, 1e-12);
+  EXPECT_DOUBLE_EQ(s.cas.critical_distance_m, 8.0);
+  EXPECT_DOUBLE_EQ(s.cas.edge_distance_m, 20.0);
+  EXPECT_EQ(s.seed, 7u);
+  EXPECT_EQ(s.terrain.bottom_path,
+            (std::filesystem::path(dir) / "flat.asc").lexically_normal().string());
+  const std::string bad = dir + "/bad.yaml";
+  std::ofstream(bad)
+      << "name: t\nterrain: {bottom: nothere.asc}\nstart: {north_m: 0, east_m: 0, depth_m: 20}\n"
+      << "waypoints: [{north_m: 1, east_m: 0, altitude_m: 20}]\n";
+  EXPECT_THROW(auvsil::config::load_scenario(bad), ConfigError);
+  std::ofstream(bad)
+      << "name: t\nterrain: {bottom: flat.asc}\nstart: {north_m: 0, east_m: 0, depth_m: -5}\n"
+      << "waypoints: [{north_m: 1, east_m: 0, altitude_m: 20}]\n";
+  EXPECT_THROW(auvsil::config::load_scenario(bad), ConfigError);
+  std::ofstream(bad)
+      << "name: t\nterrain: {bottom: flat.asc}\nstart: {north_m: 0, east_m: 0, depth_m: 5}\n"
+      << "waypoints: [{north_m: 1, east_m: 0, altitude_m: 20}]\ncas: {critcal_distance_m: 3}\n";
+  EXPECT_THROW(auvsil::config::load_scenario(bad), ConfigError);
+}
