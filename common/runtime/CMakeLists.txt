@@ -1,6 +1,6 @@
 # auvsil_runtime: the node runtime (lockstep driver, clock master, bus URLs, node main).
 add_library(auvsil_runtime STATIC
-  src/node.cpp src/cli.cpp src/bus.cpp src/driver.cpp src/master.cpp src/main.cpp src/host.cpp
+  src/node.cpp src/cli.cpp src/bus.cpp src/control_socket.cpp src/driver.cpp src/master.cpp src/main.cpp src/host.cpp
   ${AUVSIL_LCM_DOCS_CPP})
 target_include_directories(auvsil_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(auvsil_runtime PUBLIC auvsil_lcmtypes auvsil_config Threads::Threads)
@@ -15,3 +15,6 @@ target_include_directories(auvsil_testnode_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(auvsil_testnode_lib PUBLIC auvsil_runtime)
 add_executable(auvsil_testnode src/testnode_main.cpp)
 target_link_libraries(auvsil_testnode PRIVATE auvsil_testnode_lib)
+
+add_executable(bench_lockstep_memq bench/bench_lockstep_memq.cpp)
+target_link_libraries(bench_lockstep_memq PRIVATE auvsil_testnode_lib)

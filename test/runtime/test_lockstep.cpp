@@ -99,7 +99,7 @@ ProcessRun run_processes(const std::vector<TestNodeConfig>& nodes,
     std::mutex* mu;
     ProcessRun* run;
   } ctx{&run.payloads, &mu, &run};
-  rec.subscribeFunction(
+  lcm::Subscription* all = rec.subscribeFunction(
       ".*",
       +[](const lcm::ReceiveBuffer* rb, const std::string& ch, Ctx* c) {
         if (!is_payload_channel(ch)) return;
@@ -118,6 +118,7 @@ ProcessRun run_processes(const std::vector<TestNodeConfig>& nodes,
         (*c->p)[ch].emplace_back(static_cast<const char*>(rb->data), rb->data_size);
       },
       &ctx);
+  all->setQueueCapacity(1 << 20);  // liblcm drops beyond 30 queued messages by default
   std::atomic<bool> stop{false};
   std::thread pump([&] {
     while (!stop) rec.handleTimeout(20);
@@ -316,7 +317,7 @@ TEST(Lockstep, JoinTimeoutNamesTheMissingNode) {
   MasterOptions m;
   m.participants = {"plant", "ghost"};
   m.join_timeout_s = 0.3;
-  ClockMaster master(lcm, m);
+  ClockMaster master(lcm, &lcm, m);
   const auto t0 = WallClock::now();
   while (!master.done() && WallClock::now() - t0 < std::chrono::seconds(5)) {
     lcm.handleTimeout(20);

@@ -15,3 +15,15 @@ if _generated.is_dir():
     __path__.append(str(_generated))  # noqa: F821 (package __path__)
 
 __version__ = "0.1.0"
+
+
+def __getattr__(name: str):
+    """``from auvsil import vehicle_state_t`` gives the generated class, not its module."""
+    if name.endswith("_t"):
+        import importlib
+
+        module = importlib.import_module(f"{__name__}.{name}")
+        cls = getattr(module, name)
+        globals()[name] = cls
+        return cls
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -34,10 +34,21 @@ void check_bus_url(const std::string& url) {
   }
 }
 
+std::string control_url(const std::string& url) {
+  if (url.rfind("udpm://", 0) != 0) return url;
+  check_bus_url(url);
+  static const std::regex kPort(R"((udpm://[0-9.]+:)(\d+)(.*))");
+  std::smatch m;
+  std::regex_match(url, m, kPort);
+  const int port = std::stoi(m[2]);
+  return m[1].str() + std::to_string(port == 65535 ? port - 1 : port + 1) + m[3].str();
+}
+
 std::string random_bus_url() {
   std::random_device rd;
-  std::uniform_int_distribution<int> group(1, 254), port(20000, 60000);
-  return "udpm://239.255.76." + std::to_string(group(rd)) + ":" + std::to_string(port(rd)) +
+  std::uniform_int_distribution<int> group(1, 254), port(10000, 32767);
+  // even ports: port + 1 is the control bus
+  return "udpm://239.255.76." + std::to_string(group(rd)) + ":" + std::to_string(2 * port(rd)) +
          "?ttl=0";
 }
 

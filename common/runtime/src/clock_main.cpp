@@ -1,4 +1,6 @@
 // auvsil_clock: the lockstep clock master of a run (DESIGN.md "Time").
+#include <poll.h>
+
 #include <cmath>
 #include <csignal>
 #include <fstream>
@@ -7,6 +9,7 @@
 
 #include "auvsil/runtime/bus.hpp"
 #include "auvsil/runtime/cli.hpp"
+#include "auvsil/runtime/control_socket.hpp"
 #include "auvsil/runtime/lockstep.hpp"
 
 using namespace auvsil::runtime;
@@ -59,15 +62,16 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (arg_flag(args, "interface")) {
-      std::cout
-          << "auvsil_clock: the lockstep clock master\n\nsubscribes:\n"
-             "  SIM_JOIN         node_join_t       sporadic  participants announcing themselves\n"
-             "  SIM_ACK          tick_ack_t        per tick  participants finishing a tick\n"
-             "\npublishes:\n"
-             "  SIM_CLOCK        sim_clock_t       per tick  ticks and the final stop\n\n"
-          << lcm_type_doc("sim_clock_t") << "\n"
-          << lcm_type_doc("node_join_t") << "\n"
-          << lcm_type_doc("tick_ack_t");
+      std::cout << "auvsil_clock: the lockstep clock master\n\nsubscribes:\n"
+                   "  SIM_JOIN         node_join_t       sporadic  participants announcing "
+                   "themselves (control bus: port+1)\n"
+                   "  SIM_ACK          tick_ack_t        per tick  participants finishing a tick "
+                   "(control bus: port+1)\n"
+                   "\npublishes:\n"
+                   "  SIM_CLOCK        sim_clock_t       per tick  ticks and the final stop\n\n"
+                << lcm_type_doc("sim_clock_t") << "\n"
+                << lcm_type_doc("node_join_t") << "\n"
+                << lcm_type_doc("tick_ack_t");
       return 0;
     }
     url = arg_text(args, "url", "udpm://239.255.76.67:7667?ttl=0");
@@ -91,13 +95,33 @@ int main(int argc, char** argv) {
     std::cerr << "auvsil_clock: cannot open the LCM bus " << url << "\n";
     return 1;
   }
+  // memq:// (tests) keeps everything in liblcm; udpm reads the control bus raw.
+  const bool memq = url.rfind("memq://", 0) == 0;
+  std::unique_ptr<ControlSocket> control;
+  try {
+    if (!memq) control = std::make_unique<ControlSocket>(control_url(url));
+  } catch (const ConfigError& e) {
+    std::cerr << "auvsil_clock: " << e.what() << "\n";
+    return 1;
+  }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  ClockMaster master(lcm, opt);
+  ClockMaster master(lcm, memq ? &lcm : nullptr, opt);
   auto now = WallClock::now();
   master.poll(now);
+  std::string channel;
+  std::vector<uint8_t> payload;
   while (!master.done()) {
-    lcm.handleTimeout(master.wait_ms(now));
+    if (memq) {
+      lcm.handleTimeout(master.wait_ms(now));
+    } else {
+      pollfd pfd{control->fd(), POLLIN, 0};
+      if (::poll(&pfd, 1, master.wait_ms(now)) > 0) {
+        while (control->read(channel, payload)) {
+          master.on_control_message(channel, payload.data(), static_cast<int>(payload.size()));
+        }
+      }
+    }
     now = WallClock::now();
     if (g_signal) master.stop("interrupted by signal " + std::to_string(g_signal), "", true);
     master.poll(now);

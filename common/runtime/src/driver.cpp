@@ -1,4 +1,7 @@
+#include <sys/select.h>
 #include <unistd.h>
+
+#include <algorithm>
 
 #include <cstdio>
 #include <sstream>
@@ -13,9 +16,25 @@ double seconds(WallClock::duration d) {
 }
 }  // namespace
 
-NodeDriver::NodeDriver(NodeBase& node, lcm::LCM& lcm, DriverOptions options)
-    : node_(node), lcm_(lcm), options_(options) {
-  subs_.push_back(lcm_.subscribe(kClockChannel, &NodeDriver::on_clock, this));
+int handle_either(lcm::LCM& bus, lcm::LCM& control, int timeout_ms) {
+  if (&bus == &control) return bus.handleTimeout(timeout_ms) > 0 ? 1 : 0;
+  const int fa = bus.getFileno(), fb = control.getFileno();
+  fd_set fds;
+  FD_ZERO(&fds);
+  FD_SET(fa, &fds);
+  FD_SET(fb, &fds);
+  timeval tv{timeout_ms / 1000, (timeout_ms % 1000) * 1000};
+  if (select(std::max(fa, fb) + 1, &fds, nullptr, nullptr, &tv) <= 0) return 0;
+  if (FD_ISSET(fa, &fds)) return bus.handle() == 0 ? 1 : 0;
+  return control.handle() == 0 ? 1 : 0;
+}
+
+NodeDriver::NodeDriver(NodeBase& node, lcm::LCM& bus, lcm::LCM& control, DriverOptions options)
+    : node_(node), lcm_(bus), control_(control), options_(options) {
+  if (!options_.control_sink) {
+    subs_.push_back(lcm_.subscribe(kClockChannel, &NodeDriver::on_clock, this));
+    subs_.back()->setQueueCapacity(1 << 20);
+  }
   for (auto& in : node_.inputs_) {
     detail::InputSlot* slot = in.get();
     subs_.push_back(lcm_.subscribeFunction(
@@ -24,6 +43,9 @@ NodeDriver::NodeDriver(NodeBase& node, lcm::LCM& lcm, DriverOptions options)
           s->receive(rbuf);
         },
         slot));
+    // liblcm drops messages beyond 30 queued per subscription by default; a
+    // dropped required input would stall the lockstep, so never drop.
+    subs_.back()->setQueueCapacity(1 << 20);
   }
   for (auto& out : node_.outputs_) out->lcm = &lcm_;
   last_clock_ = WallClock::now();
@@ -34,6 +56,11 @@ NodeDriver::~NodeDriver() {
 }
 
 void NodeDriver::on_clock(const lcm::ReceiveBuffer*, const std::string&, const sim_clock_t* msg) {
+  deliver_clock(*msg);
+}
+
+void NodeDriver::deliver_clock(const sim_clock_t& clock) {
+  const sim_clock_t* msg = &clock;
   const auto now = WallClock::now();
   last_clock_ = now;
   if (state_ == State::kStopped || state_ == State::kFailed) return;
@@ -132,7 +159,18 @@ void NodeDriver::ack(int8_t status, const std::string& reason, int64_t compute_u
   a.status = status;
   a.reason = reason;
   a.compute_us = compute_us;
-  lcm_.publish(kAckChannel, &a);
+  send_control(kAckChannel, a);
+}
+
+template <class T>
+void NodeDriver::send_control(const char* channel, const T& msg) {
+  if (!options_.control_sink) {
+    control_.publish(channel, &msg);
+    return;
+  }
+  std::vector<uint8_t> bytes(msg.getEncodedSize());
+  msg.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+  options_.control_sink(channel, bytes.data(), static_cast<int>(bytes.size()));
 }
 
 void NodeDriver::fail(const std::string& why) {
@@ -152,7 +190,7 @@ void NodeDriver::poll(WallClock::time_point now) {
         j.node = node_.name();
         j.rate_hz = node_.rate_hz();
         j.pid = static_cast<int32_t>(::getpid());
-        lcm_.publish(kJoinChannel, &j);
+        send_control(kJoinChannel, j);
         last_join_ = now;
       }
       [[fallthrough]];

@@ -52,22 +52,39 @@ RunSummary Host::run(const std::function<bool()>& interrupted) {
           if (*t->tap) (*t->tap)(channel, rbuf->data, static_cast<int>(rbuf->data_size));
         },
         &tap_state);
+    all->setQueueCapacity(1 << 30);
   }
   MasterOptions mopt = options_.master;
   mopt.participants.clear();
   for (const auto& n : nodes_) mopt.participants.push_back(n->name());
-  ClockMaster master(lcm, mopt);
+  // The lockstep control runs by direct calls (ticks to the drivers, acks to
+  // the master); data messages and SIM_CLOCK go through memq:// as on a bus.
+  ClockMaster master(lcm, nullptr, mopt);
+  DriverOptions dopt = options_.driver;
+  dopt.control_sink = [&master](const std::string& ch, const void* data, int size) {
+    master.on_control_message(ch, data, size);
+  };
   std::vector<std::unique_ptr<NodeDriver>> drivers;
-  for (auto& n : nodes_) drivers.push_back(std::make_unique<NodeDriver>(*n, lcm, options_.driver));
+  for (auto& n : nodes_) drivers.push_back(std::make_unique<NodeDriver>(*n, lcm, lcm, dopt));
+  master.tick_sink = [&](const sim_clock_t& c) {
+    for (auto& d : drivers) {
+      if (master.done() && c.command == sim_clock_t::COMMAND_TICK) break;
+      d->deliver_clock(c);
+    }
+  };
 
   auto now = WallClock::now();
   for (auto& d : drivers) d->poll(now);
-  master.poll(now);
+  int idle_ms = 0;
   while (!master.done()) {
-    lcm.handleTimeout(master.wait_ms(now));
+    // Deliver every queued data message before the master may advance.
+    while (lcm.handleTimeout(idle_ms) > 0) idle_ms = 0;
     now = WallClock::now();
     for (auto& d : drivers) d->poll(now);
+    const int64_t before = master.summary().ticks;
     master.poll(now);
+    // Nothing moved (a node waits for a late input, or pacing): wait a little.
+    idle_ms = master.summary().ticks == before && !master.done() ? 1 : 0;
     if (interrupted && interrupted()) master.stop("interrupted", "", true);
   }
   while (lcm.handleTimeout(0) > 0) {

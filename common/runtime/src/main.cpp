@@ -56,9 +56,9 @@ void print_interface(const NodeBase& node, std::ostream& os) {
   specs.insert(specs.begin(), {kClockChannel, "sim_clock_t", true, 0.0, Need::kLatest,
                                "lockstep ticks from the clock master"});
   specs.push_back({kJoinChannel, "node_join_t", false, 0.0, Need::kLatest,
-                   "announces this participant until tick 0"});
+                   "announces this participant until tick 0 (control bus: port + 1)"});
   specs.push_back({kAckChannel, "tick_ack_t", false, node.rate_hz(), Need::kLatest,
-                   "acknowledges each computed tick"});
+                   "acknowledges each computed tick (control bus: port + 1)"});
   for (bool sub : {true, false}) {
     os << (sub ? "\nsubscribes:\n" : "\npublishes:\n");
     for (const auto& c : specs) {
@@ -137,13 +137,14 @@ int run_node_main(int argc, char** argv, const NodeFactory& factory) {
     return 2;
   }
   lcm::LCM lcm(url);
-  if (!lcm.good()) {
+  lcm::LCM control(control_url(url));
+  if (!lcm.good() || !control.good()) {
     std::cerr << node->name() << ": cannot open the LCM bus " << url << "\n";
     return 1;
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  NodeDriver driver(*node, lcm, dopt);
+  NodeDriver driver(*node, lcm, control, dopt);
   while (driver.state() == NodeDriver::State::kJoining ||
          driver.state() == NodeDriver::State::kRunning) {
     if (g_signal) {

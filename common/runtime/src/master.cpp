@@ -36,18 +36,30 @@ std::string RunSummary::to_json() const {
   return s.str();
 }
 
-ClockMaster::ClockMaster(lcm::LCM& lcm, MasterOptions options)
-    : lcm_(lcm), options_(std::move(options)) {
+ClockMaster::ClockMaster(lcm::LCM& bus, lcm::LCM* control, MasterOptions options)
+    : lcm_(bus), control_(control), options_(std::move(options)) {
   if (options_.tick_period_us <= 0) throw ConfigError("tick period must be positive");
   if (options_.participants.empty()) throw ConfigError("the clock master needs participants");
   if (options_.realtime && options_.speed <= 0.0) options_.speed = 1.0;
-  subs_.push_back(lcm_.subscribe(kJoinChannel, &ClockMaster::on_join, this));
-  subs_.push_back(lcm_.subscribe(kAckChannel, &ClockMaster::on_ack, this));
+  if (control_) {
+    subs_.push_back(control_->subscribe(kJoinChannel, &ClockMaster::on_join, this));
+    subs_.push_back(control_->subscribe(kAckChannel, &ClockMaster::on_ack, this));
+  }
   created_ = WallClock::now();
 }
 
 ClockMaster::~ClockMaster() {
-  for (auto* s : subs_) lcm_.unsubscribe(s);
+  for (auto* s : subs_) control_->unsubscribe(s);
+}
+
+void ClockMaster::on_control_message(const std::string& channel, const void* data, int size) {
+  if (channel == kAckChannel) {
+    tick_ack_t m;
+    if (m.decode(data, 0, size) > 0) on_ack(nullptr, channel, &m);
+  } else if (channel == kJoinChannel) {
+    node_join_t m;
+    if (m.decode(data, 0, size) > 0) on_join(nullptr, channel, &m);
+  }
 }
 
 void ClockMaster::on_join(const lcm::ReceiveBuffer*, const std::string&, const node_join_t* msg) {
@@ -101,6 +113,7 @@ void ClockMaster::publish_tick(WallClock::time_point now) {
   lcm_.publish(kClockChannel, &c);
   tick_sent_ = now;
   summary_.ticks = tick_ + 1;
+  if (tick_sink) tick_sink(c);
 }
 
 void ClockMaster::stop(const std::string& reason, const std::string& by, bool failed) {
@@ -114,6 +127,7 @@ void ClockMaster::stop(const std::string& reason, const std::string& by, bool fa
   c.command = sim_clock_t::COMMAND_STOP;
   c.reason = reason;
   lcm_.publish(kClockChannel, &c);
+  if (tick_sink) tick_sink(c);
   const auto now = WallClock::now();
   summary_.status = failed ? "failed" : "ended";
   summary_.reason = reason;

@@ -10,6 +10,10 @@ namespace auvsil::runtime {
 // and file-less providers pass.
 void check_bus_url(const std::string& url);
 
+// The run's control bus for SIM_JOIN/SIM_ACK: the same udpm group on port + 1
+// (memq:// stays memq://).
+std::string control_url(const std::string& url);
+
 // A fresh isolated URL: udpm://239.255.76.N:PORT?ttl=0 with N and PORT drawn at random.
 std::string random_bus_url();
 

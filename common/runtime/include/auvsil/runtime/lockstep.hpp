@@ -4,13 +4,17 @@
 //                   tick k-1 acknowledged it (lockstep) or at wall time t_k/speed;
 //   participants -> SIM_ACK (tick_ack_t) after publishing their outputs of tick k;
 //   master       -> SIM_CLOCK COMMAND_STOP with the reason when the run ends.
-// NodeDriver runs one node; ClockMaster runs the clock. Both are event-driven on
-// a shared lcm::LCM, so a process holds one of them on udpm:// and the memq host
-// holds the master and several drivers on one memq:// instance.
+// SIM_CLOCK and the data channels travel on the run's bus; SIM_JOIN and SIM_ACK
+// on its control bus (same group, port + 1), which only the master subscribes,
+// so participants are never woken by each other's acknowledgements.
+// NodeDriver runs one node; ClockMaster runs the clock. Both are event-driven,
+// so a process holds one of them on udpm:// and the memq host holds the master
+// and several drivers on one memq:// instance (bus and control the same).
 #pragma once
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -41,22 +45,35 @@ int64_t period_ticks(double rate_hz, int64_t tick_period_us, const std::string& 
 // delivered before tick k can run (-1: none expected yet).
 int64_t expected_stamp_us(int64_t tick, int64_t input_period_ticks, int64_t tick_period_us);
 
+// Handles at most one message from either instance (control may be the same
+// object as bus); waits up to timeout_ms. Returns the number handled (0 or 1).
+int handle_either(lcm::LCM& bus, lcm::LCM& control, int timeout_ms);
+
+// Control messages (SIM_JOIN, SIM_ACK) as encoded LCM bytes.
+using ControlSink = std::function<void(const std::string& channel, const void* data, int size)>;
+
 struct DriverOptions {
   double input_timeout_s = 10.0;  // wall time to wait for a required input
   double clock_timeout_s = 30.0;  // wall time without SIM_CLOCK before giving up on the master
   double join_interval_s = 0.05;  // SIM_JOIN repetition before tick 0
+  // In-process host: control messages go straight to the master and ticks come
+  // through deliver_clock() instead of the bus (the bus still carries SIM_CLOCK
+  // for the log). Empty = publish on the control bus, subscribe SIM_CLOCK.
+  ControlSink control_sink;
 };
 
 class NodeDriver {
  public:
   enum class State { kJoining, kRunning, kStopped, kFailed };
 
-  NodeDriver(NodeBase& node, lcm::LCM& lcm, DriverOptions options);
+  NodeDriver(NodeBase& node, lcm::LCM& bus, lcm::LCM& control, DriverOptions options);
   ~NodeDriver();
 
   // Work that does not come from a message: joins, waiting for late inputs,
   // timeouts. Call after every handle()/handleTimeout().
   void poll(WallClock::time_point now);
+  // A SIM_CLOCK message (from the bus subscription, or directly from the host).
+  void deliver_clock(const sim_clock_t& msg);
   State state() const { return state_; }
   const std::string& failure() const { return failure_; }
   const std::string& stop_reason() const { return stop_reason_; }
@@ -67,9 +84,12 @@ class NodeDriver {
   void try_step(WallClock::time_point now);
   void fail(const std::string& why);
   void ack(int8_t status, const std::string& reason, int64_t compute_us);
+  template <class T>
+  void send_control(const char* channel, const T& msg);
 
   NodeBase& node_;
   lcm::LCM& lcm_;
+  lcm::LCM& control_;
   DriverOptions options_;
   std::vector<lcm::Subscription*> subs_;
   State state_ = State::kJoining;
@@ -109,7 +129,9 @@ struct RunSummary {
 
 class ClockMaster {
  public:
-  ClockMaster(lcm::LCM& lcm, MasterOptions options);
+  // control: where SIM_JOIN/SIM_ACK are subscribed; nullptr when the caller
+  // feeds them through on_control_message() (the clock process's raw socket).
+  ClockMaster(lcm::LCM& bus, lcm::LCM* control, MasterOptions options);
   ~ClockMaster();
 
   void poll(WallClock::time_point now);
@@ -117,6 +139,10 @@ class ClockMaster {
   const RunSummary& summary() const { return summary_; }
   // Wall time until the master next needs poll() (for handleTimeout), >= 0.
   int wait_ms(WallClock::time_point now) const;
+  // In-process host: called with every tick after it is published.
+  std::function<void(const sim_clock_t&)> tick_sink;
+  // A SIM_JOIN or SIM_ACK message read by the caller.
+  void on_control_message(const std::string& channel, const void* data, int size);
   // Ends the run from outside (SIGINT, a participant process that exited).
   void stop(const std::string& reason, const std::string& by, bool failed);
 
@@ -127,6 +153,7 @@ class ClockMaster {
   bool tick_complete() const;
 
   lcm::LCM& lcm_;
+  lcm::LCM* control_;
   MasterOptions options_;
   std::vector<lcm::Subscription*> subs_;
   std::map<std::string, int64_t> period_ticks_;  // joined participants

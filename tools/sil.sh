@@ -1,0 +1,293 @@
+#!/usr/bin/env bash
+# tools/sil.sh: start, log, stop and score auvsil runs.
+#
+#   tools/sil.sh run SCENARIO [--no-cas] [--speed S] [--realtime] [--faults LOG]
+#                             [--out DIR] [--host] [--max-time-s S] [--no-plots]
+#       Starts lcm-logger and every process (clock master, plant, sonar, gnc, cas)
+#       on a fresh bus (udpm://239.255.76.N:PORT?ttl=0), waits for the end of the
+#       mission (or max_time_s), stops everything, and writes DIR/run.lcmlog,
+#       DIR/metrics.json, DIR/report.html and plots, DIR/logs/<process>.log.
+#       --host runs every node in one process on memq:// (auvsil_host) instead.
+#       Exit 0 when the run finished (whatever it scored), non-zero when it could not run.
+#   tools/sil.sh demo
+#       Runs the default scenario (config/scenarios/rugged_terrain.yaml) and says where
+#       the plots are.
+#   tools/sil.sh replay LOG [--speed S] [--no-live]
+#       Replays a log with lcm-logplayer on a fresh bus and plots it live (auvsil.live).
+#   tools/sil.sh spy [--url URL | RUN_DIR]
+#       Opens lcm-spy on a bus (a running run's folder holds its bus.url), decoding the
+#       auvsil types.
+set -uo pipefail
+
+ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+PRESET=${AUVSIL_PRESET:-release}
+BIN="$ROOT/build/$PRESET/bin"
+PY="$ROOT/.venv/bin/python"
+VENV_BIN="$ROOT/.venv/bin"
+
+usage() {
+  sed -n '2,22p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
+}
+die() {
+  echo "sil.sh: $*" >&2
+  exit 2
+}
+
+ensure_built() {
+  if [[ ${AUVSIL_NO_BOOTSTRAP:-0} != 1 ]]; then
+    "$ROOT/tools/bootstrap.sh" --preset "$PRESET" >&2 || {
+      echo "sil.sh: bootstrap/build failed" >&2
+      exit 1
+    }
+  fi
+  for b in auvsil_clock auvsil_plant auvsil_sonar auvsil_gnc auvsil_cas; do
+    [[ -x $BIN/$b ]] || { echo "sil.sh: $BIN/$b is missing (build failed?)" >&2; exit 1; }
+  done
+}
+
+new_url() {
+  # even port: port + 1 carries the lockstep control channels (SIM_JOIN, SIM_ACK)
+  echo "udpm://239.255.76.$((RANDOM % 254 + 1)):$(((RANDOM % 20000 + 10000) * 2))?ttl=0"
+}
+
+# Reads name, max_time_s and cas.enabled from a scenario file (validated fully by the nodes).
+scenario_field() {
+  "$PY" - "$1" "$2" <<'EOF'
+import sys, yaml
+try:
+    doc = yaml.safe_load(open(sys.argv[1]))
+except Exception as e:  # noqa: BLE001
+    sys.exit(f"{sys.argv[1]}: not a readable YAML file: {e}")
+if not isinstance(doc, dict):
+    sys.exit(f"{sys.argv[1]}: a scenario must be a YAML map")
+key = sys.argv[2]
+if key == "name":
+    print(doc.get("name") or sys.argv[1].rsplit("/", 1)[-1].rsplit(".", 1)[0])
+elif key == "max_time_s":
+    print(doc.get("max_time_s", 600))
+elif key == "cas_enabled":
+    print("false" if (doc.get("cas") or {}).get("enabled", True) is False else "true")
+EOF
+}
+
+# ---------------------------------------------------------------------------
+PIDS=()
+NAMES=()
+CLOCK_PID=""
+LOGGER_PID=""
+INTERRUPTED=0
+
+stop_all() {
+  # The clock master publishes the STOP on SIGTERM; nodes exit on it.
+  [[ -n $CLOCK_PID ]] && kill -TERM "$CLOCK_PID" 2>/dev/null
+  local deadline=$((SECONDS + 5))
+  for pid in "${PIDS[@]}"; do
+    while kill -0 "$pid" 2>/dev/null && ((SECONDS < deadline)); do sleep 0.05; done
+    kill -TERM "$pid" 2>/dev/null
+  done
+  sleep 0.2
+  for pid in "${PIDS[@]}" $CLOCK_PID; do kill -KILL "$pid" 2>/dev/null; done
+  wait "${PIDS[@]}" $CLOCK_PID 2>/dev/null
+  if [[ -n $LOGGER_PID ]]; then
+    sleep 0.3 # let the last messages reach the logger
+    kill -INT "$LOGGER_PID" 2>/dev/null
+    wait "$LOGGER_PID" 2>/dev/null
+    LOGGER_PID=""
+  fi
+}
+
+on_signal() {
+  INTERRUPTED=1
+  echo "sil.sh: interrupted, stopping the run" >&2
+  stop_all
+  exit 130
+}
+
+cmd_run() {
+  local scenario="" out="" speed="0" realtime=0 no_cas=0 faults="" host=0 max_time="" plots=1
+  while [[ $# -gt 0 ]]; do
+    case "$1" in
+      --no-cas) no_cas=1; shift ;;
+      --speed) speed=${2:-}; [[ $speed =~ ^[0-9]+([.][0-9]+)?$ ]] || die "--speed needs a number >= 0"; shift 2 ;;
+      --realtime) realtime=1; shift ;;
+      --faults) faults=${2:-}; [[ -f $faults ]] || die "--faults: no log file '$faults'"; shift 2 ;;
+      --out) out=${2:-}; [[ -n $out ]] || die "--out needs a folder"; shift 2 ;;
+      --host) host=1; shift ;;
+      --max-time-s) max_time=${2:-}; [[ $max_time =~ ^[0-9]+([.][0-9]+)?$ ]] || die "--max-time-s needs a number"; shift 2 ;;
+      --no-plots) plots=0; shift ;;
+      -h|--help) usage; exit 0 ;;
+      -*) usage >&2; die "run: unknown option '$1'" ;;
+      *) [[ -z $scenario ]] || die "run: one scenario only ('$1')"; scenario=$1; shift ;;
+    esac
+  done
+  [[ -n $scenario ]] || { usage >&2; die "run: give a scenario file"; }
+  [[ -f $scenario ]] || die "run: no scenario file '$scenario'"
+  [[ $realtime -eq 1 && $host -eq 1 ]] && die "run: --realtime and --host do not go together"
+  [[ -n $faults && $host -eq 1 ]] && die "run: --faults needs separate processes (drop --host)"
+  scenario=$(cd "$(dirname "$scenario")" && pwd)/$(basename "$scenario")
+  ensure_built
+  local name cas_enabled
+  name=$(scenario_field "$scenario" name) || die "run: bad scenario"
+  [[ -n $max_time ]] || max_time=$(scenario_field "$scenario" max_time_s)
+  cas_enabled=$(scenario_field "$scenario" cas_enabled)
+  [[ $cas_enabled == false ]] && no_cas=1
+  [[ -n $out ]] || out="$ROOT/runs/$name-$(date +%Y%m%d-%H%M%S)"
+  mkdir -p "$out/logs" || die "run: cannot create $out"
+  out=$(cd "$out" && pwd)
+  rm -f "$out/run.lcmlog" "$out/metrics.json" "$out/clock.json"
+
+  trap on_signal INT TERM
+  local t0=$SECONDS wall_start
+  wall_start=$(date +%s.%N)
+  local status_json clock_rc
+  if [[ $host -eq 1 ]]; then
+    local host_args=(--scenario "$scenario" --log "$out/run.lcmlog" --max-time-s "$max_time" --summary "$out/clock.json")
+    [[ $no_cas -eq 1 ]] && host_args+=(--no-cas)
+    "$BIN/auvsil_host" "${host_args[@]}" >"$out/logs/host.log" 2>&1 &
+    CLOCK_PID=$!
+    wait "$CLOCK_PID"
+    clock_rc=$?
+    CLOCK_PID=""
+  else
+    local url
+    url=$(new_url)
+    echo "$url" >"$out/bus.url"
+    "$VENV_BIN/lcm-logger" --lcm-url="$url" -f -q "$out/run.lcmlog" >"$out/logs/lcm-logger.log" 2>&1 &
+    LOGGER_PID=$!
+    sleep 0.3
+    kill -0 "$LOGGER_PID" 2>/dev/null || { cat "$out/logs/lcm-logger.log" >&2; die "lcm-logger did not start"; }
+    local nodes=(plant sonar gnc)
+    [[ $no_cas -eq 0 ]] && nodes+=(cas)
+    local participants
+    participants=$(IFS=,; echo "${nodes[*]}")
+    for n in "${nodes[@]}"; do
+      local args=(--url "$url" --scenario "$scenario")
+      [[ $n == gnc && $no_cas -eq 1 ]] && args+=(--no-cas)
+      "$BIN/auvsil_$n" "${args[@]}" >"$out/logs/$n.log" 2>&1 &
+      PIDS+=($!)
+      NAMES+=("$n")
+    done
+    if [[ -n $faults ]]; then
+      "$BIN/auvsil_faults" --url "$url" --log "$faults" >"$out/logs/faults.log" 2>&1 &
+      PIDS+=($!)
+      NAMES+=(faults)
+      participants+=",faults"
+    fi
+    local clock_args=(--url "$url" --participants "$participants" --max-time-s "$max_time" --summary "$out/clock.json")
+    if [[ $realtime -eq 1 ]]; then clock_args+=(--realtime); else clock_args+=(--speed "$speed"); fi
+    "$BIN/auvsil_clock" "${clock_args[@]}" >"$out/logs/clock.log" 2>&1 &
+    CLOCK_PID=$!
+    # Watch the processes: a node that exits early ends the run at once, naming it.
+    local dead=""
+    while kill -0 "$CLOCK_PID" 2>/dev/null; do
+      for i in "${!PIDS[@]}"; do
+        if ! kill -0 "${PIDS[$i]}" 2>/dev/null; then
+          wait "${PIDS[$i]}"
+          local rc=$?
+          # 0 = stopped by the clock's STOP; anything else is a failure of that node.
+          if [[ $rc -ne 0 ]] && kill -0 "$CLOCK_PID" 2>/dev/null; then
+            dead="${NAMES[$i]} exited with code $rc"
+            echo "sil.sh: $dead; see $out/logs/${NAMES[$i]}.log" >&2
+            tail -n 5 "$out/logs/${NAMES[$i]}.log" >&2
+            kill -TERM "$CLOCK_PID" 2>/dev/null
+          fi
+          break 2
+        fi
+      done
+      sleep 0.1
+    done
+    wait "$CLOCK_PID"
+    clock_rc=$?
+    CLOCK_PID=""
+    stop_all
+    if [[ -n $dead ]]; then
+      echo "{\"status\": \"failed\", \"reason\": \"$dead\"}" >"$out/clock.json"
+      clock_rc=1
+    fi
+  fi
+  trap - INT TERM
+  local wall_s
+  wall_s=$("$PY" -c "import sys; print(round(float(sys.argv[2]) - float(sys.argv[1]), 3))" "$wall_start" "$(date +%s.%N)")
+  status_json=$(cat "$out/clock.json" 2>/dev/null || echo '{"status": "failed", "reason": "no summary"}')
+
+  if [[ ! -s $out/run.lcmlog ]]; then
+    echo "sil.sh: the run wrote no log ($status_json)" >&2
+    return 1
+  fi
+  if ! "$PY" -m auvsil.report "$out/run.lcmlog" --scenario "$scenario" --wall-time-s "$wall_s" \
+      >"$out/metrics.json" 2>"$out/logs/report.log"; then
+    echo "sil.sh: scoring failed: $(tail -n 3 "$out/logs/report.log")" >&2
+    return 1
+  fi
+  if [[ $plots -eq 1 ]]; then
+    "$PY" -m auvsil.plot "$out/run.lcmlog" --scenario "$scenario" --out "$out" \
+      --metrics "$out/metrics.json" >"$out/logs/plot.log" 2>&1 ||
+      echo "sil.sh: plotting failed (see $out/logs/plot.log)" >&2
+  fi
+  "$PY" - "$out/metrics.json" "$status_json" "$out" <<'EOF'
+import json, sys
+m = json.load(open(sys.argv[1]))
+s = json.loads(sys.argv[2])
+print(f"{m.get('scenario')}: {s.get('status')} ({s.get('reason')}); completed={m.get('completed')} "
+      f"collided={m.get('collided')} min_clearance={m.get('min_clearance_m', float('nan')):.1f} m "
+      f"critical_violation={m.get('critical_violation_s', 0):.1f} s; "
+      f"sim {m.get('sim_time_s', 0):.0f} s in {m.get('wall_time_s', 0):.1f} s "
+      f"({m.get('rt_factor', 0):.1f}x); {sys.argv[3]}")
+EOF
+  [[ $clock_rc -eq 0 ]] || { echo "sil.sh: the run did not finish normally: $status_json" >&2; return 1; }
+  return 0
+}
+
+cmd_demo() {
+  [[ $# -eq 0 ]] || die "demo takes no arguments"
+  local out="$ROOT/runs/demo"
+  cmd_run "$ROOT/config/scenarios/rugged_terrain.yaml" --out "$out" &&
+    echo "plots and report: $out/report.html"
+}
+
+cmd_replay() {
+  local log="" speed=1 live=1
+  while [[ $# -gt 0 ]]; do
+    case "$1" in
+      --speed) speed=${2:-}; [[ $speed =~ ^[0-9]+([.][0-9]+)?$ ]] || die "--speed needs a number"; shift 2 ;;
+      --no-live) live=0; shift ;;
+      -*) die "replay: unknown option '$1'" ;;
+      *) log=$1; shift ;;
+    esac
+  done
+  [[ -f $log ]] || die "replay: no log file '$log'"
+  local url
+  url=$(new_url)
+  echo "replaying $log on $url at speed $speed"
+  local live_pid=""
+  if [[ $live -eq 1 ]]; then
+    "$PY" -m auvsil.live --url "$url" &
+    live_pid=$!
+    sleep 1
+  fi
+  "$VENV_BIN/lcm-logplayer" --lcm-url="$url" --speed="$speed" "$log"
+  [[ -n $live_pid ]] && { sleep 1; kill -INT "$live_pid" 2>/dev/null; wait "$live_pid" 2>/dev/null; }
+  return 0
+}
+
+cmd_spy() {
+  local url=""
+  case "${1:-}" in
+    --url) url=${2:-} ;;
+    "") url=$(new_url); echo "no bus given; opening an empty one: $url" ;;
+    *) [[ -f $1/bus.url ]] || die "spy: $1 has no bus.url (not a run folder)"; url=$(cat "$1/bus.url") ;;
+  esac
+  local jar="$ROOT/build/$PRESET/lcmtypes/auvsil_lcmtypes.jar"
+  [[ -f $jar ]] || die "spy: $jar missing; run tools/bootstrap.sh"
+  CLASSPATH="$jar${CLASSPATH:+:$CLASSPATH}" exec "$VENV_BIN/lcm-spy" --lcm-url="$url"
+}
+
+case "${1:-}" in
+  run) shift; cmd_run "$@"; exit $? ;;
+  demo) shift; cmd_demo "$@" ;;
+  replay) shift; cmd_replay "$@" ;;
+  spy) shift; cmd_spy "$@" ;;
+  -h|--help|help) usage ;;
+  "") usage >&2; exit 2 ;;
+  *) usage >&2; die "unknown command '$1'" ;;
+esac
