@@ -1,0 +1,387 @@
+"""Run metrics (DESIGN.md ``metrics.json``) computed from a run's LCM log.
+
+``compute_metrics(log, scenario=None, wall_time_s=None) -> dict`` returns the keys
+below (JSON-safe: a value that cannot be computed is ``None``). Times are
+simulated seconds unless the name says wall. Every message's ``utime`` is the
+simulated time; a sampled quantity is held from its sample until the next one
+(zero-order hold), the last sample for at most the channel's median period and
+never past the end of the run. "Mode at t" is the ``CAS_STATUS.mode`` of the
+latest status with ``utime <= t``; the same hold is used for the latest
+``GUIDANCE`` and ``AUTOPILOT_REF`` at t.
+
+Keys of DESIGN.md:
+
+scenario
+    The scenario's ``name`` (``--scenario FILE``), else the run folder's name
+    when the log is ``<folder>/run.lcmlog``, else the log file's stem.
+completed
+    True when any ``GUIDANCE.mission_complete`` is 1 (the last waypoint's circle
+    of acceptance was reached), or when the run stopped with the reason
+    "mission complete" (gnc ends the run on the 50 Hz tick it reaches the last
+    waypoint, which may come before its next 10 Hz GUIDANCE message).
+collided
+    True when any ``CLEARANCE_TRUTH.contact`` is not CONTACT_NONE.
+min_clearance_m
+    Least ``CLEARANCE_TRUTH.min_m``: distance from the hull surface to bottom,
+    ice or sea surface, over the run.
+critical_violation_s
+    Time with ``CLEARANCE_TRUTH.min_m`` below the critical distance: the
+    scenario's ``cas.critical_distance_m``, else the last non-zero
+    ``CAS_STATUS.critical_distance_m``, else 10 m (thesis table 11.1). The
+    value used is reported as ``critical_distance_m``.
+xte_rms_m, xte_max_m
+    Cross-track error (eq. 6.1.1, positive to starboard) of the true position
+    (``STATE_TRUTH``; ``STATE_EST`` if no truth) to the current leg of the
+    latest ``GUIDANCE`` (its ``leg_start``/``leg_end``), time-weighted RMS and
+    largest absolute value. Only samples on a waypoint leg
+    (``waypoint_index >= 0``, mission not complete, leg longer than 0) while
+    the CAS mode is transit (or disabled, or no CAS runs): reflexive
+    manoeuvres, edge following, depth limit and safe hold are avoidance
+    manoeuvres off the line and are excluded. Without a state channel the
+    logged ``GUIDANCE.cross_track_m`` is used.
+altitude_error_rms_m
+    Time-weighted RMS of true altitude (``CLEARANCE_TRUTH.altitude_m``; the
+    measured ``GUIDANCE.altitude_m`` if no truth) minus the leg's
+    ``GUIDANCE.altitude_ref_m``, only where altitude control was asked: on a
+    waypoint leg, CAS mode transit (or disabled / no CAS), latest
+    ``AUTOPILOT_REF.vertical_mode`` VERTICAL_ALTITUDE (assumed when no
+    AUTOPILOT_REF is logged) and not depth-limited, i.e. the depth the altitude
+    reference asks for (vehicle depth + altitude - altitude_ref) is not
+    shallower than ``AUTOPILOT_REF.min_depth_m`` (thesis 10.3: there the
+    depth controller holds the vehicle, not the bottom follower).
+path_length_m
+    3-D distance travelled: sum of the steps between consecutive
+    ``STATE_TRUTH`` positions (north, east, depth); ``STATE_EST`` if no truth.
+sim_time_s
+    Largest ``SIM_CLOCK`` tick utime (command TICK); without SIM_CLOCK the
+    largest ``STATE_TRUTH``/``STATE_EST`` utime, else the largest utime of any
+    channel.
+wall_time_s
+    The value passed in (the launcher's stopwatch), else the span of the log's
+    receive timestamps (wall clock of the logger).
+rt_factor
+    sim_time_s / wall_time_s (None when the wall time is 0).
+cas_mode_time_s
+    Seconds spent in each CAS mode (held ``CAS_STATUS.mode``), one key per mode
+    name: disabled, transit, reflexive, depth_limit, edge_follow, safe_hold. All
+    zero when no CAS status was logged.
+reflexive_count, edge_follow_count
+    Largest ``CAS_STATUS.reflexive_count`` / ``edge_follow_count`` (the CAS's
+    own counters of manoeuvres started); 0 without CAS status.
+
+Extra keys: ``critical_distance_m``, ``contact`` (none/bottom/ice/surface, the
+first contact) and ``first_contact_s``, ``min_clearance_t_s``,
+``min_clearance_bottom_m``, ``min_clearance_ice_m``, ``xte_time_s`` and
+``altitude_time_s`` (the time the two error metrics cover),
+``altitude_error_max_m``, ``path_length_horizontal_m``, ``final_waypoint_index``,
+``n_waypoints``, ``skipped_waypoints``, ``stop_reason``, ``log_events``,
+``log_truncated``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from .logs import Log, read_log
+
+MODE_NAMES = {0: "disabled", 1: "transit", 2: "reflexive", 3: "depth_limit",
+              4: "edge_follow", 5: "safe_hold"}
+MODE_DISABLED, MODE_TRANSIT = 0, 1
+CONTACT_NAMES = {0: "none", 1: "bottom", 2: "ice", 3: "surface"}
+VERTICAL_ALTITUDE = 0
+DEFAULT_CRITICAL_DISTANCE_M = 10.0  # thesis table 11.1
+
+DESIGN_KEYS = ("scenario", "completed", "collided", "min_clearance_m", "critical_violation_s",
+               "xte_rms_m", "xte_max_m", "altitude_error_rms_m", "path_length_m",
+               "sim_time_s", "wall_time_s", "rt_factor", "cas_mode_time_s",
+               "reflexive_count", "edge_follow_count")
+
+
+# ---------------------------------------------------------------------------
+# helpers on time series
+
+
+def _sorted(t: np.ndarray):
+    """Order of samples by time (stable), to tolerate out-of-order receive."""
+    if len(t) < 2 or np.all(np.diff(t) >= 0):
+        return None
+    return np.argsort(t, kind="stable")
+
+
+def hold_index(t_src: np.ndarray, t_query: np.ndarray) -> np.ndarray:
+    """Index of the latest source sample with t_src <= t_query (-1 if none); t_src sorted."""
+    return np.searchsorted(t_src, t_query, side="right") - 1
+
+
+def hold_durations(t: np.ndarray, t_end: float) -> np.ndarray:
+    """How long each sample holds: to the next sample; the last one for at most the
+    median period and not past t_end."""
+    if len(t) == 0:
+        return np.zeros(0)
+    d = np.diff(t)
+    period = float(np.median(d)) if len(d) else 0.0
+    last = min(max(t_end - t[-1], 0.0), period) if len(d) else max(t_end - t[-1], 0.0)
+    return np.append(d, last)
+
+
+def cross_track(n, e, n0, e0, n1, e1):
+    """Signed cross-track error of (n, e) to the leg (n0, e0)->(n1, e1), starboard positive
+    (eq. 6.1.1: e = -(x - x_k) sin(alpha_k) + (y - y_k) cos(alpha_k))."""
+    alpha = np.arctan2(e1 - e0, n1 - n0)
+    return -(n - n0) * np.sin(alpha) + (e - e0) * np.cos(alpha)
+
+
+def _rms(x, w):
+    if len(x) == 0 or not np.sum(w) > 0:
+        return None
+    return float(np.sqrt(np.sum(w * x * x) / np.sum(w)))
+
+
+def _f(x):
+    if x is None:
+        return None
+    x = float(x)
+    return x if math.isfinite(x) else None
+
+
+# ---------------------------------------------------------------------------
+
+
+def _state(log: Log):
+    for name in ("STATE_TRUTH", "STATE_EST"):
+        if log.count(name):
+            st = log[name]
+            if len(st):
+                return st
+    return None
+
+
+def _series(ch):
+    """(t_s, order-fixed columns accessor) for a channel."""
+    t = ch.t_s
+    order = _sorted(t)
+    if order is None:
+        return t, lambda f: ch[f]
+    return t[order], lambda f: ch[f][order]
+
+
+def sim_time_s(log: Log) -> float:
+    clk = log.get("SIM_CLOCK")
+    if len(clk):
+        ticks = clk.utime[clk.command == 0]
+        if len(ticks):
+            return float(ticks.max()) * 1e-6
+    st = _state(log)
+    if st is not None:
+        return float(st.utime.max()) * 1e-6
+    best = 0
+    for c in log.channels:
+        ch = log[c]
+        if "utime" in ch and len(ch):
+            best = max(best, int(ch.utime.max()))
+    return best * 1e-6
+
+
+def _scenario_name(log: Log, scenario) -> str:
+    if scenario is not None:
+        return scenario.name
+    p = Path(log.path)
+    if p.stem == "run" and p.parent.name:
+        return p.parent.name
+    return p.stem
+
+
+def _mode_ok(cas_t, cas_mode, t):
+    """Mask: CAS mode at t is transit or disabled (all True when no CAS ran)."""
+    if len(cas_t) == 0:
+        return np.ones(len(t), bool)
+    k = hold_index(cas_t, t)
+    m = cas_mode[np.maximum(k, 0)]
+    return (k >= 0) & ((m == MODE_TRANSIT) | (m == MODE_DISABLED))
+
+
+def compute_metrics(log, scenario=None, wall_time_s: float | None = None) -> dict:
+    """Metrics of a run (see the module docstring). ``log``: a Log or a path."""
+    if not isinstance(log, Log):
+        log = read_log(log)
+    if scenario is not None and not hasattr(scenario, "cas"):
+        from .scenario import load_scenario
+
+        scenario = load_scenario(scenario)
+    m: dict = {"scenario": _scenario_name(log, scenario)}
+    t_end = sim_time_s(log)
+
+    gd = log.get("GUIDANCE")
+    g_t, g = _series(gd)
+    clr = log.get("CLEARANCE_TRUTH")
+    c_t, c = _series(clr)
+    cas = log.get("CAS_STATUS")
+    s_t, s = _series(cas)
+    cas_mode = s("mode").astype(int) if len(cas) else np.zeros(0, int)
+    ref = log.get("AUTOPILOT_REF")
+    r_t, r = _series(ref)
+
+    m["completed"] = bool(len(gd) and np.any(g("mission_complete") == 1))
+    contact = c("contact") if len(clr) else np.zeros(0, int)
+    hit = np.flatnonzero(contact != 0)
+    m["collided"] = bool(len(hit))
+    min_m = c("min_m") if len(clr) else np.zeros(0)
+    finite = np.isfinite(min_m)
+    m["min_clearance_m"] = _f(np.min(min_m[finite])) if finite.any() else None
+
+    crit = None
+    if scenario is not None:
+        crit = scenario.cas.critical_distance_m
+    elif len(cas):
+        cd = s("critical_distance_m")
+        cd = cd[np.isfinite(cd) & (cd > 0)]
+        if len(cd):
+            crit = float(cd[-1])
+    if crit is None:
+        crit = DEFAULT_CRITICAL_DISTANCE_M
+    dur_c = hold_durations(c_t, t_end)
+    m["critical_violation_s"] = float(np.sum(dur_c[finite & (min_m < crit)])) if len(clr) else 0.0
+
+    # --- cross-track error on waypoint legs in transit -----------------------
+    st = _state(log)
+    xte, w_x = np.zeros(0), np.zeros(0)
+    if len(gd):
+        if st is not None:
+            x_t, x = _series(st)
+            k = hold_index(g_t, x_t)
+            kk = np.maximum(k, 0)
+            n0, e0 = g("leg_start_north_m")[kk], g("leg_start_east_m")[kk]
+            n1, e1 = g("leg_end_north_m")[kk], g("leg_end_east_m")[kk]
+            leg = np.hypot(n1 - n0, e1 - e0)
+            ok = ((k >= 0) & (g("waypoint_index")[kk] >= 0) & (g("mission_complete")[kk] == 0)
+                  & (leg > 0))
+            ok &= _mode_ok(s_t, cas_mode, x_t)
+            with np.errstate(invalid="ignore", divide="ignore"):
+                e_all = cross_track(x("north_m"), x("east_m"), n0, e0, n1, e1)
+            ok &= np.isfinite(e_all)
+            dur = hold_durations(x_t, t_end)
+        else:
+            e_all = g("cross_track_m")
+            ok = (g("waypoint_index") >= 0) & (g("mission_complete") == 0) & np.isfinite(e_all)
+            ok &= _mode_ok(s_t, cas_mode, g_t)
+            dur = hold_durations(g_t, t_end)
+        xte, w_x = e_all[ok], dur[ok]
+    m["xte_rms_m"] = _rms(xte, w_x)
+    m["xte_max_m"] = _f(np.max(np.abs(xte))) if len(xte) else None
+
+    # --- altitude error where altitude control was asked ---------------------
+    alt_err, w_a = np.zeros(0), np.zeros(0)
+    if len(gd):
+        if len(clr):
+            a_t, alt = c_t, c("altitude_m")
+            dur = dur_c
+        else:
+            a_t, alt = g_t, g("altitude_m")
+            dur = hold_durations(g_t, t_end)
+        k = hold_index(g_t, a_t)
+        kk = np.maximum(k, 0)
+        aref = g("altitude_ref_m")[kk]
+        ok = ((k >= 0) & (g("waypoint_index")[kk] >= 0) & (g("mission_complete")[kk] == 0)
+              & np.isfinite(alt) & (alt >= 0))
+        ok &= _mode_ok(s_t, cas_mode, a_t)
+        if len(ref):
+            kr = hold_index(r_t, a_t)
+            kr0 = np.maximum(kr, 0)
+            ok &= (kr >= 0) & (r("vertical_mode")[kr0] == VERTICAL_ALTITUDE)
+            min_depth = r("min_depth_m")[kr0]
+            if st is not None:
+                x_t, x = _series(st)
+                depth = np.interp(a_t, x_t, x("depth_m"))
+                wanted_depth = depth + alt - aref  # depth that would give the leg's altitude
+                ok &= ~(wanted_depth < min_depth)
+        alt_err, w_a = (alt - aref)[ok], dur[ok]
+    m["altitude_error_rms_m"] = _rms(alt_err, w_a)
+
+    # --- path, time -----------------------------------------------------------
+    if st is not None:
+        x_t, x = _series(st)
+        dn, de, dd = np.diff(x("north_m")), np.diff(x("east_m")), np.diff(x("depth_m"))
+        m["path_length_m"] = float(np.nansum(np.sqrt(dn * dn + de * de + dd * dd)))
+        horiz = float(np.nansum(np.hypot(dn, de)))
+    else:
+        m["path_length_m"], horiz = 0.0, 0.0
+    m["sim_time_s"] = t_end
+    wall = float(wall_time_s) if wall_time_s is not None else log.wall_time_s
+    m["wall_time_s"] = wall
+    m["rt_factor"] = t_end / wall if wall > 0 else None
+
+    # --- CAS modes --------------------------------------------------------------
+    times = dict.fromkeys(MODE_NAMES.values(), 0.0)
+    if len(cas):
+        dur = hold_durations(s_t, t_end)
+        for code, name in MODE_NAMES.items():
+            times[name] = float(np.sum(dur[cas_mode == code]))
+    m["cas_mode_time_s"] = times
+    m["reflexive_count"] = int(s("reflexive_count").max()) if len(cas) else 0
+    m["edge_follow_count"] = int(s("edge_follow_count").max()) if len(cas) else 0
+
+    # --- extras -----------------------------------------------------------------
+    m["critical_distance_m"] = crit
+    m["contact"] = CONTACT_NAMES.get(int(contact[hit[0]]), "unknown") if len(hit) else "none"
+    m["first_contact_s"] = float(c_t[hit[0]]) if len(hit) else None
+    m["min_clearance_t_s"] = float(c_t[np.flatnonzero(finite)[np.argmin(min_m[finite])]]) \
+        if finite.any() else None
+    for key, f in (("min_clearance_bottom_m", "bottom_m"), ("min_clearance_ice_m", "ice_m")):
+        v = c(f) if len(clr) else np.zeros(0)
+        v = v[np.isfinite(v)]
+        m[key] = float(v.min()) if len(v) else None
+    m["xte_time_s"] = float(np.sum(w_x))
+    m["altitude_time_s"] = float(np.sum(w_a))
+    m["altitude_error_max_m"] = _f(np.max(np.abs(alt_err))) if len(alt_err) else None
+    m["path_length_horizontal_m"] = horiz
+    m["final_waypoint_index"] = int(g("waypoint_index")[-1]) if len(gd) else None
+    m["n_waypoints"] = int(g("n_waypoints")[-1]) if len(gd) else (
+        len(scenario.waypoints) if scenario is not None else None)
+    if len(cas):
+        sk = np.unique(s("skipped_waypoint"))
+        m["skipped_waypoints"] = [int(v) for v in sk if v >= 0]
+    else:
+        m["skipped_waypoints"] = []
+    m["stop_reason"] = stop_reason(log)
+    if m["stop_reason"] == "mission complete":
+        m["completed"] = True
+    m["log_events"] = log.n_events
+    m["log_truncated"] = bool(log.truncated)
+    return m
+
+
+def stop_reason(log: Log) -> str | None:
+    """Why the run ended: the SIM_CLOCK STOP reason, else the last END_RUN/ERROR ack reason."""
+    clk = log.get("SIM_CLOCK")
+    if len(clk):
+        stops = np.flatnonzero(clk.command == 1)
+        if len(stops):
+            return str(clk.reason[stops[-1]])
+    ack = log.get("SIM_ACK")
+    if len(ack):
+        ends = np.flatnonzero(ack.status != 0)
+        if len(ends):
+            i = ends[-1]
+            return f"{ack.node[i]}: {ack.reason[i]}"
+    return None
+
+
+def to_json(metrics: dict) -> str:
+    def clean(v):
+        if isinstance(v, dict):
+            return {k: clean(x) for k, x in v.items()}
+        if isinstance(v, (list, tuple)):
+            return [clean(x) for x in v]
+        if isinstance(v, (float, np.floating)):
+            return _f(v)
+        if isinstance(v, np.integer):
+            return int(v)
+        if isinstance(v, np.bool_):
+            return bool(v)
+        return v
+
+    return json.dumps(clean(metrics), indent=2, allow_nan=False)

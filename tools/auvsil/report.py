@@ -1,0 +1,169 @@
+"""Run metrics and the run report.
+
+    python -m auvsil.report LOG [--scenario FILE] [--wall-time-s S] [--out DIR]
+
+prints the metrics of DESIGN.md (see ``auvsil.metrics``) as JSON. With ``--out DIR``
+it also writes ``DIR/metrics.json``, the plots (``DIR/*.png``) and
+``DIR/report.html`` (metrics table and plots on one page, relative image paths:
+open the file in a browser, no server). ``write_run_report(run_dir, ...)`` does
+the same from Python (the launcher calls it after a run).
+
+Exit status: 0 when the log was read, 2 when it could not be (message on stderr).
+"""
+
+from __future__ import annotations
+
+import argparse
+import html
+import json
+import sys
+from pathlib import Path
+
+from .logs import Log, LogError, read_log
+from .metrics import DESIGN_KEYS, compute_metrics, to_json
+from .scenario import ScenarioError, load_scenario
+
+_UNITS = (("_m", "m"), ("_s", "s"), ("_mps", "m/s"), ("_rad", "rad"))
+_PLOT_TITLES = (("top", "Top view"), ("lateral", "Lateral view along track"),
+                ("timeseries", "Time series"), ("view3d", "3-D view"),
+                ("fls", "Forward-looking sonar"))
+
+
+def _fmt(v) -> str:
+    if v is None:
+        return "&ndash;"
+    if isinstance(v, bool):
+        return "yes" if v else "no"
+    if isinstance(v, float):
+        return f"{v:.3f}" if abs(v) < 1e5 else f"{v:.4g}"
+    if isinstance(v, list):
+        return html.escape(", ".join(map(str, v))) or "&ndash;"
+    return html.escape(str(v))
+
+
+def _unit(key: str) -> str:
+    for suf, u in _UNITS:
+        if key.endswith(suf):
+            return u
+    return ""
+
+
+def render_html(metrics: dict, plots: dict[str, str], title: str, log_path: str = "") -> str:
+    """The report page: metrics table then the plots (``plots``: name -> relative path)."""
+    rows = []
+    flag = {"completed": metrics.get("completed") is True,
+            "collided": metrics.get("collided") is False}
+    keys = [k for k in DESIGN_KEYS if k in metrics] + [
+        k for k in metrics if k not in DESIGN_KEYS]
+    for k in keys:
+        v = metrics[k]
+        if isinstance(v, dict):
+            inner = "".join(f"<tr><td>{html.escape(str(a))}</td><td>{_fmt(b)}</td></tr>"
+                            for a, b in v.items())
+            cell = f"<table class='inner'>{inner}</table>"
+        else:
+            cell = _fmt(v)
+        cls = ""
+        if k in flag:
+            cls = " class='good'" if flag[k] else " class='bad'"
+        extra = "" if k in DESIGN_KEYS else " class='extra'"
+        rows.append(f"<tr{extra}><th>{html.escape(k)}</th><td{cls}>{cell}</td>"
+                    f"<td>{_unit(k)}</td></tr>")
+    figs = []
+    for name, label in _PLOT_TITLES:
+        if name in plots:
+            src = html.escape(plots[name])
+            figs.append(f"<figure><a href='{src}'><img src='{src}' alt='{label}'></a>"
+                        f"<figcaption>{label}</figcaption></figure>")
+    t = html.escape(title)
+    return f"""<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>auvsil run: {t}</title>
+<style>
+body {{ font-family: sans-serif; margin: 1.5em; max-width: 1200px; }}
+table {{ border-collapse: collapse; }}
+th, td {{ border-bottom: 1px solid #ddd; padding: 3px 10px; text-align: left; }}
+tr.extra th {{ font-weight: normal; color: #555; }}
+table.inner td {{ border: none; padding: 0 8px 0 0; }}
+td.good {{ color: #0a7a0a; font-weight: bold; }} td.bad {{ color: #c00; font-weight: bold; }}
+figure {{ margin: 1.5em 0; }} img {{ max-width: 100%; border: 1px solid #ccc; }}
+figcaption {{ color: #444; }}
+</style></head><body>
+<h1>Run report: {t}</h1>
+<p>Log: <code>{html.escape(log_path)}</code></p>
+<h2>Metrics</h2>
+<table>{''.join(rows)}</table>
+<p>Definitions: docs/metrics.md in the repository.</p>
+<h2>Plots</h2>
+{''.join(figs) or '<p>No plots (the log lacks vehicle states).</p>'}
+</body></html>
+"""
+
+
+def write_run_report(run_dir, log_path=None, scenario=None, wall_time_s=None,
+                     plots: bool = True) -> dict:
+    """Write metrics.json, the plots and report.html into run_dir; returns the metrics.
+
+    ``log_path`` defaults to run_dir/run.lcmlog; ``scenario`` is a path or a loaded
+    Scenario (default: run_dir/scenario.yaml when present).
+    """
+    from .plot import make_plots
+
+    run_dir = Path(run_dir)
+    log_path = Path(log_path) if log_path else run_dir / "run.lcmlog"
+    if scenario is None and (run_dir / "scenario.yaml").exists():
+        scenario = run_dir / "scenario.yaml"
+    if scenario is not None and not hasattr(scenario, "cas"):
+        scenario = load_scenario(scenario)
+    log = read_log(log_path)
+    m = compute_metrics(log, scenario, wall_time_s)
+    run_dir.mkdir(parents=True, exist_ok=True)
+    (run_dir / "metrics.json").write_text(to_json(m) + "\n")
+    written = make_plots(log, run_dir, scenario) if plots else {}
+    write_report_html(run_dir, m, written, str(log_path))
+    return m
+
+
+def write_report_html(out_dir, metrics: dict, plots: dict, log_path: str = "") -> Path:
+    """report.html in out_dir; ``plots``: name -> PNG path (made relative to out_dir)."""
+    import os
+
+    out_dir = Path(out_dir)
+    rel = {k: Path(os.path.relpath(Path(p).absolute(), out_dir.absolute())).as_posix()
+           for k, p in plots.items()}
+    path = out_dir / "report.html"
+    path.write_text(render_html(metrics, rel, str(metrics.get("scenario", "run")), log_path))
+    return path
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m auvsil.report",
+                                 description="Print the metrics of a run log as JSON.")
+    ap.add_argument("log", help="run log (lcm-logger format)")
+    ap.add_argument("--scenario", help="scenario YAML (name, critical distance, terrain)")
+    ap.add_argument("--wall-time-s", "--wall-time", type=float, dest="wall_time",
+                    help="wall time of the run [s] (default: span of the log's receive times)")
+    ap.add_argument("--out", help="also write metrics.json, the plots and report.html here")
+    ap.add_argument("--no-plots", action="store_true", help="with --out: skip the plots")
+    a = ap.parse_args(argv)
+    try:
+        if a.out:
+            m = write_run_report(a.out, a.log, a.scenario, a.wall_time, plots=not a.no_plots)
+        else:
+            sc = load_scenario(a.scenario) if a.scenario else None
+            m = compute_metrics(read_log(a.log), sc, a.wall_time)
+    except (LogError, ScenarioError) as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    print(to_json(m))
+    return 0
+
+
+def load_metrics(path) -> dict:
+    return json.loads(Path(path).read_text())
+
+
+__all__ = ["Log", "main", "render_html", "write_report_html", "write_run_report",
+           "load_metrics"]
+
+if __name__ == "__main__":
+    sys.exit(main())
