@@ -63,14 +63,14 @@ def cpp_memq(ticks: int, participants: int) -> float:
 
 def py_participant(url: str, name: str) -> None:
     import lcm
-
-    from auvsil import sim_clock_t, tick_ack_t
+    from auvsil import node_join_t, sim_clock_t, tick_ack_t
 
     bus, control = lcm.LCM(url), lcm.LCM(control_of(url))
-    state = {"run": True}
+    state = {"run": True, "started": False}
 
     def on_clock(_channel, data):
         c = sim_clock_t.decode(data)
+        state["started"] = True
         if c.command == sim_clock_t.COMMAND_STOP:
             state["run"] = False
             return
@@ -79,24 +79,17 @@ def py_participant(url: str, name: str) -> None:
         control.publish("SIM_ACK", a.encode())
 
     bus.subscribe("SIM_CLOCK", on_clock)
-    from auvsil import node_join_t
-
     j = node_join_t()
     j.node, j.rate_hz, j.pid = name, 50.0, os.getpid()
-    while state["run"]:
+    while not state["started"]:
         control.publish("SIM_JOIN", j.encode())
-        if bus.handle_timeout(50) and not state["run"]:
-            break
-        if state.get("started"):
-            break
-        state["started"] = True
-        while state["run"]:
-            bus.handle()
+        bus.handle_timeout(50)
+    while state["run"]:
+        bus.handle()
 
 
 def py_reference(ticks: int, participants: int) -> float:
     import lcm
-
     from auvsil import node_join_t, sim_clock_t, tick_ack_t
 
     url = fresh_url()
@@ -147,7 +140,7 @@ def main() -> None:
     print(f"lockstep ticks/s with {n} participants on this {os.cpu_count()}-core machine")
     print(f"{'run':<40}{'ticks/s':>12}{'vs Python':>11}{'goal':>12}")
     print(f"{'Python reference (udpm, processes)':<40}{py:>12,.0f}{1.0:>10.1f}x{'':>12}")
-    print(f"{'C++ udpm (separate processes)':<40}{udpm:>12,.0f}{udpm / py:>10.1f}x{'>= 10,000':>12}")
+    print(f"{'C++ udpm (processes)':<40}{udpm:>12,.0f}{udpm / py:>10.1f}x{'>= 10,000':>12}")
     print(f"{'C++ memq (one process)':<40}{memq:>12,.0f}{memq / py:>10.1f}x{'>= 200,000':>12}")
 
 
