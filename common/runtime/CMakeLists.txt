@@ -18,3 +18,7 @@ target_link_libraries(auvsil_testnode PRIVATE auvsil_testnode_lib)
 
 add_executable(bench_lockstep_memq bench/bench_lockstep_memq.cpp)
 target_link_libraries(bench_lockstep_memq PRIVATE auvsil_testnode_lib)
+
+# Fault-log replayer (tools/sil.sh run --faults LOG).
+add_executable(auvsil_faults src/faults_main.cpp)
+target_link_libraries(auvsil_faults PRIVATE auvsil_runtime)
