@@ -32,7 +32,7 @@ def test_python_and_cpp_agree_on_fingerprints():
         cpp = (BUILD / "lcmtypes" / "cpp" / "auvsil" / f"{name}.hpp").read_text()
         py_hash = re.search(r"tmphash = \((0x[0-9a-f]+)", py).group(1)
         cpp_hash = re.search(r"uint64_t hash = (0x[0-9a-f]+)LL", cpp).group(1)
-        assert py_hash == cpp_hash, name
+        assert int(py_hash, 16) == int(cpp_hash, 16), name
 
 
 def test_java_jar_for_lcm_spy_holds_every_type():
