@@ -1,0 +1,22 @@
+# Level surface ice at 30 m draft over a rugged bottom: two peaks (220 m, 480 m) leave less than the 35 m needed for 15 m to the ice and 20 m altitude.
+# Thesis chapter 11 (11.5), parameters of table 11.1. Grids generated with
+#   .venv/bin/python -m auvsil.terrain all --out config/scenarios/terrain
+# (family and seed in auvsil.terrain.COMMITTED). Route: north along east = 0.
+name: level_ice
+terrain:
+  bottom: terrain/level_ice_bottom.asc
+  ice: terrain/level_ice_ice.asc
+start: {north_m: 0.0, east_m: 0.0, depth_m: 91.4, heading_deg: 0.0, speed_mps: 2.0}
+waypoints:
+  - {north_m: 350.0, east_m: 0.0, altitude_m: 20.0}
+  - {north_m: 700.0, east_m: 0.0, altitude_m: 20.0}
+cas:
+  enabled: true
+  critical_distance_m: 10.0
+  min_surface_distance_m: 15.0
+  reflexive_backtrack_m: 30.0
+  reflexive_climb_m: 30.0
+  edge_distance_m: 20.0
+current: {north_mps: 0.0, east_mps: 0.0}
+max_time_s: 1200
+seed: 1

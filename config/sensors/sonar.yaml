@@ -1,0 +1,63 @@
+# Sonar emulator (auvsil_sonar): thesis section 4.1 and table 4.1.
+# Body frame: x forward, y starboard, z down, origin at the hull's centre [m].
+# Angles in *_deg keys (converted to radians at load). A scenario's `sonar`
+# block overrides any of these keys.
+max_range_m: 50.0                 # [m] every sonar (table 4.1)
+
+vertical_altimeter:               # single beam straight down
+  position_body_m: [0.5, 0.0, 0.375]
+  depression_deg: 90.0            # below the body x-y plane
+  azimuth_deg: 0.0                # from body x towards starboard
+
+forward_altimeter:                # single beam forward and down
+  position_body_m: [1.5, 0.0, 0.30]
+  depression_deg: 45.0
+  azimuth_deg: 0.0
+
+side_scan:                        # port and starboard, perpendicular to the heading
+  min_from_nadir_deg: 10.0        # sector 10..80 deg from vertical down
+  max_from_nadir_deg: 80.0
+  lines: 10                       # >= 10, evenly spaced, both ends included; shortest range returned
+  port: {position_body_m: [0.0, -0.375, 0.0]}
+  starboard: {position_body_m: [0.0, 0.375, 0.0]}
+
+fls:                              # forward-looking sonar: 45 beams of 1 x 15 deg over 45 deg
+  configuration: vertical         # vertical (fan in body x-z) | horizontal (fan in body x-y)
+  position_body_m: [2.2, 0.0, 0.1]
+  fov_deg: 45.0
+  beam_across_deg: 15.0
+  lines_per_beam: 3               # >= 3 lines across each beam; shortest range per beam
+  tilt_deg: 0.0                   # depression of the fan centre
+  azimuth_deg: 0.0
+
+noise:                            # seeded range noise and dropouts; off = thesis (noise-free)
+  enabled: false
+  range_sigma_m: 0.05             # [m] constant part of the standard deviation
+  range_sigma_fraction: 0.002     # [-] part proportional to range
+  dropout_probability: 0.0        # [-] per return (HIT_INVALID)
+  seed: 1
+
+image:                            # FLS_IMAGE fan picture (5 Hz)
+  enabled: true
+  range_bins: 256
+  lines_per_beam: 9               # across-beam samples of the echo model
+  min_range_m: 1.0
+  width_px: 360
+  height_px: 440
+  backscatter_db: -27.0           # Lambert 10 log10(mu)
+  spreading_db_per_decade: 40.0   # two-way spreading loss
+  tvg_db_per_decade: 30.0         # time-varying gain
+  absorption_db_per_m: 0.1        # compensated by the TVG
+  pattern_sigma_fraction: 0.4     # Gaussian across-beam pattern, sigma / beam width
+  pulse_length_m: 0.3
+  noise_floor_db: -70.0
+  display_min_db: -75.0
+  display_max_db: -25.0
+  speckle: true
+  colormap: copper                # copper | bone | hot | jet | viridis | gray
+  png_compression: 1
+  seed: 1
+
+world:                            # how the terrain grids are read
+  interpolation: bilinear         # bilinear (default) | nearest (the thesis's DTM)
+  bottom_outside: extend          # extend (edge values) | constant (then bottom_outside_elevation_m)

@@ -1,0 +1,21 @@
+# Sonar emulator: pure algorithms (auvsil_sonar_lib), the node (auvsil_sonar), the benchmark.
+find_package(ZLIB REQUIRED)
+add_library(auvsil_sonar_lib STATIC src/sonar.cpp src/sonar_config.cpp src/fls_image.cpp
+                             src/png_palette.cpp)
+target_include_directories(auvsil_sonar_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(auvsil_sonar_lib SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(auvsil_sonar_lib PUBLIC auvsil_world auvsil_math auvsil_lcmtypes auvsil_config
+                                              ${OpenCV_LIBS} ZLIB::ZLIB)
+target_compile_options(auvsil_sonar_lib PRIVATE -O3)
+
+# The node (needs the runtime and the scenario loader).
+if(TARGET auvsil_runtime AND TARGET auvsil_world_scenario)
+  add_library(auvsil_sonar_node STATIC src/sonar_node.cpp)
+  target_link_libraries(auvsil_sonar_node PUBLIC auvsil_sonar_lib auvsil_world_scenario auvsil_runtime)
+  add_executable(auvsil_sonar src/main.cpp)
+  target_link_libraries(auvsil_sonar PRIVATE auvsil_sonar_node)
+endif()
+
+add_executable(bench_sonar bench/bench_sonar.cpp)
+target_link_libraries(bench_sonar PRIVATE auvsil_sonar_lib)
+target_compile_options(bench_sonar PRIVATE -O3)

@@ -1,0 +1,30 @@
+// Loading the sonar emulator's configuration (config/sensors/sonar.yaml and a
+// scenario's optional `sonar` block, which overrides the same keys).
+#pragma once
+
+#include <string>
+
+#include "auvsil/config/yaml.hpp"
+#include "auvsil/sensors/fls_image.hpp"
+#include "auvsil/sensors/sonar.hpp"
+#include "auvsil/world/world.hpp"
+
+namespace auvsil::sensors {
+
+// Everything the sonar process reads from YAML.
+struct SonarFileConfig {
+  SonarConfig sonar = SonarConfig::thesis_default();
+  FlsImageConfig image;
+  world::WorldOptions world;
+  bool image_enabled = true;  // publish FLS_IMAGE
+};
+
+// Applies the keys present in `node` on top of `cfg` (angles in *_deg keys are
+// converted to radians once here). Unknown keys and out-of-range values throw
+// ConfigError naming the file and key.
+void apply_sonar_yaml(const config::Node& node, SonarFileConfig& cfg);
+
+// Reads `path` on top of the thesis defaults.
+SonarFileConfig load_sonar_config(const std::string& path);
+
+}  // namespace auvsil::sensors

@@ -1,0 +1,11 @@
+add_executable(test_sonar test_sonar.cpp)
+target_link_libraries(test_sonar PRIVATE auvsil_sonar_lib GTest::gtest_main)
+target_compile_definitions(test_sonar PRIVATE AUVSIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(test_sonar DISCOVERY_TIMEOUT 30)
+
+if(TARGET auvsil_sonar_node)
+  add_executable(test_sonar_node test_sonar_node.cpp)
+  target_link_libraries(test_sonar_node PRIVATE auvsil_sonar_node GTest::gtest_main)
+  target_compile_definitions(test_sonar_node PRIVATE AUVSIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(test_sonar_node DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60)
+endif()

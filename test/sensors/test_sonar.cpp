@@ -1,0 +1,329 @@
+// Sonar geometry and the accuracy tests of thesis 4.4, tighter (issue 3).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <numbers>
+#include <sstream>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "auvsil/math/rotation.hpp"
+#include "auvsil/runtime/errors.hpp"
+#include "auvsil/sensors/fls_image.hpp"
+#include "auvsil/sensors/sonar.hpp"
+#include "auvsil/sensors/sonar_config.hpp"
+#include "auvsil/sonar_image_t.hpp"
+#include "auvsil/sonar_ranges_t.hpp"
+
+using namespace auvsil::sensors;
+using auvsil::world::AscGrid;
+using auvsil::world::Interpolation;
+using auvsil::world::World;
+using auvsil::world::WorldOptions;
+using Eigen::Vector3d;
+
+namespace {
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+AscGrid sample(int n, double cell, const std::function<double(double, double)>& elev, double n0,
+               double e0) {
+  AscGrid g;
+  g.ncols = g.nrows = n;
+  g.cell_m = cell;
+  g.xll_east_m = e0 - 0.5 * cell;
+  g.yll_north_m = n0 - 0.5 * cell;
+  g.data.resize(static_cast<size_t>(n) * n);
+  for (int r = 0; r < n; ++r)
+    for (int c = 0; c < n; ++c)
+      g.data[static_cast<size_t>(r) * n + c] = elev(n0 + (n - 1 - r) * cell, e0 + c * cell);
+  return g;
+}
+
+Vector3d mount_ned(const Pose& p, const Vector3d& body) {
+  return Vector3d(p.north_m, p.east_m, p.depth_m) +
+         auvsil::math::rotation_body_to_ned(p.roll_rad, p.pitch_rad, p.yaw_rad) * body;
+}
+
+double profile_depth(double n, double e) {
+  return 60.0 + 0.04 * n + 0.02 * e - 5e-5 * n * e;
+}
+}  // namespace
+
+TEST(SonarGeometry, ThesisTable41) {
+  const SonarModel m(SonarConfig::thesis_default());
+  EXPECT_EQ(m.line_count(), 157);  // 1 + 1 + 10 + 10 + 45 x 3
+  EXPECT_NEAR((m.vertical_altimeter_line().dir_body - Vector3d(0, 0, 1)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((m.forward_altimeter_line().dir_body - Vector3d(1, 0, 1).normalized()).norm(), 0.0,
+              1e-12);
+  const auto& stbd = m.sss_starboard_lines();
+  ASSERT_EQ(stbd.size(), 10u);
+  EXPECT_NEAR(std::acos(stbd.front().dir_body.z()), 10.0 * kDeg, 1e-12);  // from nadir
+  EXPECT_NEAR(std::acos(stbd.back().dir_body.z()), 80.0 * kDeg, 1e-12);
+  for (const auto& l : stbd) EXPECT_GT(l.dir_body.y(), 0.0);
+  for (const auto& l : m.sss_port_lines()) EXPECT_LT(l.dir_body.y(), 0.0);
+  EXPECT_NEAR(m.fls_beam_angle_rad(0), -22.0 * kDeg, 1e-12);
+  EXPECT_NEAR(m.fls_beam_angle_rad(44), 22.0 * kDeg, 1e-12);
+  // Beam 0 (lowest) points down; its 3 lines span 15 deg across (horizontally).
+  const auto& b0 = m.fls_lines(0);
+  ASSERT_EQ(b0.size(), 3u);
+  EXPECT_NEAR(b0[1].dir_body.z(), std::sin(22.0 * kDeg), 1e-12);
+  EXPECT_NEAR(std::atan2(b0[0].dir_body.y(), b0[0].dir_body.x()), -7.5 * kDeg, 1e-12);
+  EXPECT_NEAR(std::atan2(b0[2].dir_body.y(), b0[2].dir_body.x()), 7.5 * kDeg, 1e-12);
+}
+
+TEST(SonarGeometry, RefusesImpossibleConfig) {
+  SonarConfig c = SonarConfig::thesis_default();
+  c.sss_port.lines = 1;
+  EXPECT_THROW(SonarModel{c}, auvsil::runtime::ConfigError);
+  c = SonarConfig::thesis_default();
+  c.max_range_m = -1.0;
+  EXPECT_THROW(SonarModel{c}, auvsil::runtime::ConfigError);
+  c = SonarConfig::thesis_default();
+  c.noise.dropout_probability = 1.5;
+  EXPECT_THROW(SonarModel{c}, auvsil::runtime::ConfigError);
+}
+
+// Thesis 4.4, tighter: the vertical altimeter along a known profile within 1 mm.
+TEST(SonarAccuracy, AltimeterAlongProfileWithin1mm) {
+  const World w(sample(
+      70, 10.0, [](double n, double e) { return -profile_depth(n, e); }, 0.0, 0.0));
+  const SonarModel m(SonarConfig::thesis_default());
+  for (int k = 0; k < 300; ++k) {
+    Pose p;
+    p.north_m = 20.0 + 2.1 * k;
+    p.east_m = 30.0 + 1.3 * k;
+    p.depth_m = profile_depth(p.north_m, p.east_m) - 25.0;
+    p.yaw_rad = 0.7;
+    const SonarReadings s = m.measure(w, p);
+    const Vector3d mp = mount_ned(p, m.config().vertical_altimeter.position_body_m);
+    ASSERT_EQ(s.vertical_altimeter.kind, ReturnKind::kBottom);
+    EXPECT_NEAR(s.vertical_altimeter.range_m, profile_depth(mp.x(), mp.y()) - mp.z(), 1e-3);
+  }
+}
+
+// Thesis fig. 4.6, tighter: horizontal FLS facing a vertical wall 40 m ahead.
+TEST(SonarAccuracy, HorizontalFlsAgainstWallEveryBeamWithin1mm) {
+  SonarConfig c = SonarConfig::thesis_default();
+  c.fls.configuration = FlsConfiguration::kHorizontal;
+  const SonarModel m(c);
+  const double wall_n = 42.2;  // 40 m ahead of the FLS at body x = 2.2 m
+  WorldOptions o;
+  o.interpolation = Interpolation::kNearest;
+  // Cell centres every 10 m from -197.8: the cell boundary at 42.2 m is the wall face.
+  const World w(sample(
+                    40, 10.0, [&](double n, double) { return n > wall_n ? 0.0 : -300.0; },
+                    wall_n - 5.0 - 240.0, -195.0),
+                std::nullopt, o);
+  for (double yaw_deg : {0.0, 4.0}) {
+    Pose p;
+    p.depth_m = 100.0;
+    p.yaw_rad = yaw_deg * kDeg;
+    const SonarReadings s = m.measure(w, p);
+    EXPECT_EQ(s.fls_configuration, FlsConfiguration::kHorizontal);
+    const Vector3d mp = mount_ned(p, c.fls.position_body_m);
+    for (int b = 0; b < kFlsBeams; ++b) {
+      const double bearing =
+          s.fls_beam_angle_rad[b] + p.yaw_rad;  // world bearing of the beam centre line
+      const double expect = (wall_n - mp.x()) / std::cos(bearing);
+      ASSERT_EQ(s.fls[b].kind, ReturnKind::kBottom) << b;
+      EXPECT_NEAR(s.fls[b].range_m, expect, 1e-3) << "beam " << b;
+      if (yaw_deg == 0.0) {
+        EXPECT_NEAR(s.fls[b].range_m, 40.0 / std::cos((b - 22) * kDeg), 1e-3);
+      }
+    }
+    EXPECT_LT(s.fls[0].range_m, 50.0);
+  }
+}
+
+// Side-scan over a flat bottom at a known altitude and roll: the analytic shortest range.
+TEST(SonarAccuracy, SideScanFlatBottomAltitudeAndRoll) {
+  const double bottom = 150.0;
+  const World w = World::flat(bottom);
+  const SonarModel m(SonarConfig::thesis_default());
+  for (double roll_deg : {0.0, 5.0, 12.0, -20.0, 30.0, 60.0}) {
+    Pose p;
+    p.depth_m = 130.0;
+    p.roll_rad = roll_deg * kDeg;
+    p.yaw_rad = 1.1;
+    const SonarReadings s = m.measure(w, p);
+    // Roll phi turns a starboard line at theta from nadir to theta - phi from the vertical,
+    // a port line to theta + phi.
+    auto shortest = [&](const SideScanMount& mt, double side) {
+      const Vector3d mp = mount_ned(p, mt.position_body_m);
+      double best = m.config().max_range_m;
+      for (int k = 0; k < mt.lines; ++k) {
+        const double th = mt.min_from_nadir_rad +
+                          (mt.max_from_nadir_rad - mt.min_from_nadir_rad) * k / (mt.lines - 1);
+        const double from_vertical = th - side * p.roll_rad;
+        if (std::cos(from_vertical) <= 0.0) continue;
+        best = std::min(best, (bottom - mp.z()) / std::cos(from_vertical));
+      }
+      return best;
+    };
+    const double stbd = shortest(m.config().sss_starboard, 1.0),
+                 port = shortest(m.config().sss_port, -1.0);
+    EXPECT_NEAR(s.sss_starboard.range_m, stbd, 1e-9) << roll_deg;
+    EXPECT_NEAR(s.sss_port.range_m, port, 1e-9) << roll_deg;
+    EXPECT_EQ(s.sss_port.kind, port < 50.0 ? ReturnKind::kBottom : ReturnKind::kNone) << roll_deg;
+    EXPECT_EQ(s.sss_starboard.kind, stbd < 50.0 ? ReturnKind::kBottom : ReturnKind::kNone)
+        << roll_deg;
+  }
+  // Level at 20 m altitude the shortest is the 10 deg line: 20 / cos 10 deg from the mount.
+  Pose level;
+  level.depth_m = 130.0;
+  const SonarReadings s = m.measure(w, level);
+  EXPECT_NEAR(s.sss_starboard.range_m, (bottom - 130.0) / std::cos(10.0 * kDeg), 1e-9);
+}
+
+// Under level ice at 30 m, the topmost vertical-FLS beams see the ice at the analytic range.
+TEST(SonarAccuracy, TopBeamsUnderLevelIce) {
+  const World w = World::flat(250.0, 30.0);
+  const SonarModel m(SonarConfig::thesis_default());
+  Pose p;
+  p.depth_m = 45.0;
+  p.yaw_rad = -0.4;
+  const SonarReadings s = m.measure(w, p);
+  const Vector3d mp = mount_ned(p, m.config().fls.position_body_m);
+  int ice_beams = 0;
+  for (int b = 0; b < kFlsBeams; ++b) {
+    const double el = s.fls_beam_angle_rad[b];
+    const double up = el + 7.5 * kDeg * 0.0;  // across-beam lines are horizontal: same elevation
+    const double r = el > 0.0 ? (mp.z() - 30.0) / std::sin(up) : 1e9;
+    if (r <= 50.0) {
+      ASSERT_EQ(s.fls[b].kind, ReturnKind::kIce) << b;
+      EXPECT_NEAR(s.fls[b].range_m, r, 1e-9) << b;
+      ++ice_beams;
+    } else {
+      EXPECT_EQ(s.fls[b].kind, ReturnKind::kNone) << b;
+      EXPECT_DOUBLE_EQ(s.fls[b].range_m, 50.0);
+    }
+  }
+  EXPECT_GE(ice_beams, 4);  // beams 40..44 (18..22 deg)
+  EXPECT_EQ(s.vertical_altimeter.kind, ReturnKind::kNone);
+}
+
+TEST(SonarNoise, OffByDefaultSeededWhenOn) {
+  const World w = World::flat(100.0);
+  SonarConfig c = SonarConfig::thesis_default();
+  Pose p;
+  p.depth_m = 80.0;
+  const SonarReadings clean = SonarModel(c).measure(w, p, 5);
+  EXPECT_NEAR(clean.vertical_altimeter.range_m, 20.0 - 0.375, 1e-12);
+  c.noise.enabled = true;
+  c.noise.range_sigma_m = 0.1;
+  c.noise.seed = 9;
+  const SonarModel noisy(c);
+  const SonarReadings a = noisy.measure(w, p, 1000), b = noisy.measure(w, p, 1000),
+                      d = noisy.measure(w, p, 2000);
+  EXPECT_DOUBLE_EQ(a.vertical_altimeter.range_m, b.vertical_altimeter.range_m);
+  EXPECT_NE(a.vertical_altimeter.range_m, d.vertical_altimeter.range_m);
+  // Statistics over many keys: mean ~ truth, sigma ~ 0.1 + 0.002 r.
+  double sum = 0, sum2 = 0;
+  const int n = 4000;
+  for (int k = 0; k < n; ++k) {
+    const double e =
+        noisy.measure(w, p, k).vertical_altimeter.range_m - clean.vertical_altimeter.range_m;
+    sum += e;
+    sum2 += e * e;
+  }
+  const double sigma = 0.1 + 0.002 * clean.vertical_altimeter.range_m;
+  EXPECT_NEAR(sum / n, 0.0, 4 * sigma / std::sqrt(n));
+  EXPECT_NEAR(std::sqrt(sum2 / n), sigma, 0.1 * sigma);
+  c.noise.dropout_probability = 1.0;
+  const SonarReadings dead = SonarModel(c).measure(w, p, 1);
+  EXPECT_EQ(dead.vertical_altimeter.kind, ReturnKind::kInvalid);
+  EXPECT_EQ(dead.fls[10].kind, ReturnKind::kInvalid);
+  EXPECT_DOUBLE_EQ(dead.sss_port.range_m, 50.0);
+}
+
+TEST(SonarMessage, FillsEveryField) {
+  const World w = World::flat(100.0, 10.0);
+  const SonarModel m(SonarConfig::thesis_default());
+  Pose p;
+  p.depth_m = 80.0;
+  const SonarReadings s = m.measure(w, p);
+  auvsil::sonar_ranges_t msg{};
+  to_message(s, msg);
+  EXPECT_DOUBLE_EQ(msg.max_range_m, 50.0);
+  EXPECT_EQ(msg.vertical_altimeter_hit, auvsil::sonar_ranges_t::HIT_BOTTOM);
+  EXPECT_DOUBLE_EQ(msg.vertical_altimeter_m, s.vertical_altimeter.range_m);
+  EXPECT_EQ(msg.fls_configuration, auvsil::sonar_ranges_t::FLS_VERTICAL);
+  EXPECT_EQ(msg.fls_hit[44],
+            s.fls[44].kind == ReturnKind::kIce ? auvsil::sonar_ranges_t::HIT_ICE : msg.fls_hit[44]);
+  EXPECT_DOUBLE_EQ(msg.fls_beam_angle_rad[0], -22.0 * kDeg);
+  // Encodes (every field set, sizes consistent).
+  std::vector<uint8_t> buf(msg.getEncodedSize());
+  EXPECT_GT(msg.encode(buf.data(), 0, static_cast<int>(buf.size())), 0);
+}
+
+TEST(SonarConfigFile, RepoFileMatchesThesisAndRefusesBadValues) {
+  const SonarFileConfig f = load_sonar_config(AUVSIL_SOURCE_DIR "/config/sensors/sonar.yaml");
+  const SonarConfig d = SonarConfig::thesis_default();
+  EXPECT_DOUBLE_EQ(f.sonar.max_range_m, 50.0);
+  EXPECT_NEAR(f.sonar.forward_altimeter.depression_rad, 45.0 * kDeg, 1e-12);
+  EXPECT_NEAR(f.sonar.sss_starboard.max_from_nadir_rad, 80.0 * kDeg, 1e-12);
+  EXPECT_EQ(f.sonar.fls.lines_per_beam, 3);
+  EXPECT_EQ(f.sonar.fls.configuration, FlsConfiguration::kVertical);
+  EXPECT_FALSE(f.sonar.noise.enabled);
+  EXPECT_EQ(SonarModel(f.sonar).line_count(), SonarModel(d).line_count());
+  const std::string bad = ::testing::TempDir() + "/bad_sonar.yaml";
+  auto refuses = [&](const std::string& text, const std::string& key) {
+    std::ofstream(bad) << text;
+    try {
+      load_sonar_config(bad);
+      ADD_FAILURE() << "accepted " << text;
+    } catch (const auvsil::runtime::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  };
+  refuses("max_range_m: -5\n", "max_range_m");
+  refuses("fls: {lines_per_beam: 2}\n", "lines_per_beam");
+  refuses("side_scan: {lines: 4}\n", "lines");
+  refuses("fls: {configuration: diagonal}\n", "configuration");
+  refuses("max_rnge_m: 50\n", "max_rnge_m");
+  refuses("noise: {dropout_probability: .nan}\n", "dropout_probability");
+}
+
+TEST(FlsImage, WallEchoAtItsRangeDeterministicPng) {
+  SonarConfig c = SonarConfig::thesis_default();
+  c.fls.configuration = FlsConfiguration::kHorizontal;
+  WorldOptions o;
+  o.interpolation = Interpolation::kNearest;
+  const World w(sample(
+                    40, 10.0, [](double n, double) { return n > 32.2 ? 0.0 : -300.0; },
+                    32.2 - 5.0 - 240.0, -195.0),
+                std::nullopt, o);
+  FlsImageConfig ic;
+  const FlsImager imager(c, ic);
+  Pose p;
+  p.depth_m = 100.0;
+  FlsImage a, b, other;
+  imager.render(w, p, 7, a, true, true);
+  imager.render(w, p, 7, b);
+  imager.render(w, p, 8, other);
+  ASSERT_EQ(a.bgr.cols, ic.width_px);
+  ASSERT_EQ(a.bgr.rows, ic.height_px);
+  // The palette: index 0 (outside the fan) black; the apex corner is outside.
+  EXPECT_EQ(a.indexed.at<uchar>(0, 0), 0);
+  EXPECT_EQ(a.bgr.at<cv::Vec3b>(0, 0), cv::Vec3b(0, 0, 0));
+  EXPECT_EQ(a.png, b.png);
+  EXPECT_NE(a.png, other.png);
+  const cv::Mat decoded = cv::imdecode(a.png, cv::IMREAD_COLOR);
+  ASSERT_FALSE(decoded.empty());
+  EXPECT_EQ(cv::norm(decoded, a.bgr, cv::NORM_INF), 0.0);
+  // The centre beam's strongest bin is at the wall (30 m), within the pulse spread.
+  const double bin_m = (50.0 - ic.min_range_m) / ic.range_bins;
+  cv::Point maxloc;
+  cv::minMaxLoc(a.polar.col(22), nullptr, nullptr, nullptr, &maxloc);
+  EXPECT_NEAR(ic.min_range_m + (maxloc.y + 0.5) * bin_m, 30.0 / std::cos(0.0), 1.0);
+  // Nothing beyond the wall (shadow): far bins sit at the noise floor, well below the echo.
+  EXPECT_LT(a.polar.at<uchar>(ic.range_bins - 3, 22) + 40, a.polar.at<uchar>(maxloc.y, 22));
+  auvsil::sonar_image_t msg{};
+  imager.to_message(a, msg);
+  EXPECT_EQ(msg.n_beams, 45);
+  EXPECT_EQ(msg.encoding, "png");
+  EXPECT_EQ(msg.n_bytes, static_cast<int32_t>(a.png.size()));
+  EXPECT_GT(msg.metres_per_px, 0.0);
+}
