@@ -105,7 +105,7 @@ TEST(Input, ReleasesOnlyMessagesStampedBeforeTheTick) {
 }
 
 TEST(ConfigYaml, NamesFileKeyAndRange) {
-  const std::string path = ::testing::TempDir() + "/bad.yaml";
+  const std::string path = ::testing::TempDir() + "/config_yaml_bad.yaml";
   std::ofstream(path) << "a: 5\nb: .nan\nc: [1, 2]\nd: word\n";
   auto n = auvsil::config::Node::load_file(path);
   EXPECT_DOUBLE_EQ(n.number("a", 0, 10), 5.0);
@@ -131,7 +131,7 @@ TEST(Scenario, LoadsAndValidates) {
   const std::string dir = ::testing::TempDir();
   std::ofstream(dir + "/flat.asc") << "ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 10\n"
                                    << "-50 -50\n-50 -50\n";
-  const std::string good = dir + "/good.yaml";
+  const std::string good = dir + "/scenario_good.yaml";
   std::ofstream(good)
       << "name: t\nterrain: {bottom: flat.asc}\n"
       << "start: {north_m: 0, east_m: 0, depth_m: 20, heading_deg: 90, speed_mps: 2}\n"
@@ -145,7 +145,7 @@ TEST(Scenario, LoadsAndValidates) {
   EXPECT_EQ(s.seed, 7u);
   EXPECT_EQ(s.terrain.bottom_path,
             (std::filesystem::path(dir) / "flat.asc").lexically_normal().string());
-  const std::string bad = dir + "/bad.yaml";
+  const std::string bad = dir + "/scenario_bad.yaml";
   std::ofstream(bad)
       << "name: t\nterrain: {bottom: nothere.asc}\nstart: {north_m: 0, east_m: 0, depth_m: 20}\n"
       << "waypoints: [{north_m: 1, east_m: 0, altitude_m: 20}]\n";

@@ -1,0 +1,112 @@
+// Truth clearance against analytic cases (issue 4): flat bottom, a steep wall, an ice
+// sheet; contact detection. Tolerance 5 cm.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "auvsil/math/rotation.hpp"
+#include "auvsil/plant/clearance.hpp"
+
+using namespace auvsil::plant;
+using auvsil::math::rotation_body_to_ned;
+
+namespace {
+constexpr double kDeg = std::numbers::pi / 180.0;
+const HullGeometry kHull{4.5, 0.75};
+constexpr double kR = 0.375, kHalf = 2.25 - 0.375;
+}  // namespace
+
+TEST(PlantClearance, FlatBottomLevelAndPitched) {
+  const auto c = ClearanceModel::flat(60.0, std::nullopt, kHull, 200.0);
+  auto k = c.query({10, -5, 50}, rotation_body_to_ned(0, 0, 0.3));
+  EXPECT_NEAR(k.bottom_m, 10.0 - kR, 0.05);
+  EXPECT_NEAR(k.altitude_m, 10.0, 1e-9);
+  EXPECT_NEAR(k.surface_m, 50.0 - kR, 1e-9);
+  EXPECT_DOUBLE_EQ(k.ice_m, 200.0);
+  EXPECT_EQ(k.contact, Contact::kNone);
+  // Nose down 30 deg: the nose end is lowest.
+  k = c.query({10, -5, 50}, rotation_body_to_ned(0.2, -30 * kDeg, 1.0));
+  EXPECT_NEAR(k.bottom_m, 60.0 - (50.0 + kHalf * 0.5) - kR, 0.05);
+  EXPECT_NEAR(k.surface_m, 50.0 - kHalf * 0.5 - kR, 1e-9);
+  EXPECT_NEAR(k.min_m, k.bottom_m, 1e-12);
+}
+
+TEST(PlantClearance, SteepWall) {
+  // Sea floor depth 100 - k e (a plane rising to the east at 80 deg): bilinear cells
+  // reproduce a plane exactly, so the distance is the point-plane distance.
+  const double slope = std::tan(80.0 * kDeg);
+  auvsil::world::AscGrid g;
+  g.ncols = g.nrows = 101;
+  g.cell_m = 1.0;
+  g.xll_east_m = g.yll_north_m = -50.5;
+  g.data.resize(101 * 101);
+  for (int r = 0; r < 101; ++r) {
+    for (int col = 0; col < 101; ++col) {
+      const double e = -50.0 + col;
+      g.data[r * 101 + col] = -(100.0 - slope * e);  // elevation, positive up
+    }
+  }
+  const ClearanceModel c(g, std::nullopt, {}, kHull, 200.0);
+  const double n = std::hypot(slope, 1.0);
+  auto plane = [&](const Eigen::Vector3d& p) {
+    return std::abs(slope * p.y() + p.z() - 100.0) / n;
+  };
+  for (double yaw : {0.0, 90.0, 45.0}) {
+    const Eigen::Matrix3d R = rotation_body_to_ned(0, 0, yaw * kDeg);
+    const Eigen::Vector3d pos(0.0, -10.0, 50.0);
+    const Eigen::Vector3d axis = R.col(0) * kHalf;
+    const double expect = std::min(plane(pos + axis), plane(pos - axis)) - kR;
+    const auto k = c.query(pos, R);
+    EXPECT_NEAR(k.bottom_m, expect, 0.05) << "yaw " << yaw;
+    EXPECT_LT(k.bottom_m, k.altitude_m);  // the wall is nearer than the floor below
+  }
+}
+
+TEST(PlantClearance, IceSheet) {
+  const auto c = ClearanceModel::flat(300.0, 20.0, kHull, 200.0);
+  auto k = c.query({0, 0, 30}, rotation_body_to_ned(0, 0, 0));
+  EXPECT_NEAR(k.ice_m, 10.0 - kR, 0.05);
+  EXPECT_NEAR(k.bottom_m, 270.0 - kR > 200.0 ? 200.0 : 270.0 - kR, 0.05);
+  k = c.query({0, 0, 30}, rotation_body_to_ned(0, 20 * kDeg, 0));  // nose up
+  EXPECT_NEAR(k.ice_m, 10.0 - kHalf * std::sin(20 * kDeg) - kR, 0.05);
+  EXPECT_NEAR(k.min_m, k.ice_m, 1e-12);
+}
+
+TEST(PlantClearance, Contacts) {
+  const auto c = ClearanceModel::flat(60.0, 20.0, kHull, 200.0);
+  EXPECT_EQ(c.query({0, 0, 59.8}, Eigen::Matrix3d::Identity()).contact, Contact::kBottom);
+  EXPECT_LT(c.query({0, 0, 59.8}, Eigen::Matrix3d::Identity()).bottom_m, 0.0);
+  EXPECT_EQ(c.query({0, 0, 20.2}, Eigen::Matrix3d::Identity()).contact, Contact::kIce);
+  EXPECT_EQ(c.query({0, 0, 40}, Eigen::Matrix3d::Identity()).contact, Contact::kNone);
+  // Outside the ice sheet (open water beyond 1 km): surface breach.
+  const auto open = ClearanceModel::flat(60.0, std::nullopt, kHull, 200.0);
+  const auto k = open.query({0, 0, 0.2}, Eigen::Matrix3d::Identity());
+  EXPECT_EQ(k.contact, Contact::kSurface);
+  EXPECT_NEAR(k.surface_m, 0.2 - kR, 1e-12);
+}
+
+TEST(PlantClearance, IceEdgeWithOpenWater) {
+  // Ice underside at 20 m east of e = 0 (cell centres ..., -0.5 | 0.5, ...), open water west.
+  auvsil::world::AscGrid bottom, ice;
+  bottom.ncols = bottom.nrows = 200;
+  bottom.cell_m = 1.0;
+  bottom.xll_east_m = bottom.yll_north_m = -100.0;
+  bottom.data.assign(200 * 200, -300.0);
+  ice = bottom;
+  ice.nodata = -9999.0;
+  for (int r = 0; r < 200; ++r)
+    for (int col = 0; col < 200; ++col)
+      ice.data[r * 200 + col] = col >= 100 ? -20.0 : std::numeric_limits<double>::quiet_NaN();
+  const ClearanceModel c(bottom, ice, {}, kHull, 200.0);
+  // Under the ice, far from the edge.
+  auto k = c.query({0, 40, 35}, Eigen::Matrix3d::Identity());
+  EXPECT_NEAR(k.ice_m, 15.0 - kR, 0.05);
+  // In open water 30 m west of the edge, 20 m below the ice level: the nearest ice is the
+  // edge of the underside at the first ice cell centre (e = 0.5).
+  k = c.query({0, -30, 40}, Eigen::Matrix3d::Identity());  // hull along north
+  EXPECT_NEAR(k.ice_m, std::hypot(30.5, 20.0) - kR, 0.05);
+  EXPECT_NEAR(k.bottom_m, 200.0, 1e-9);  // beyond the search radius
+  EXPECT_EQ(k.contact, Contact::kNone);
+}
