@@ -1,0 +1,23 @@
+# As lawnmower over gentle terrain (1:100 rise to the east, 2 m swell): the bottom follower holds 20 m.
+# Long legs 320 m north-south, 60 m apart; the circle of acceptance is 10 m, aiming point 15 m.
+name: lawnmower_gentle
+terrain:
+  bottom: terrain/gentle_150m.asc
+start: {north_m: -20.0, east_m: 0.0, depth_m: 130.0, heading_deg: 0.0, speed_mps: 2.05}
+waypoints:
+  - {north_m: 300.0, east_m: 0.0, altitude_m: 20.0}
+  - {north_m: 300.0, east_m: 60.0, altitude_m: 20.0}
+  - {north_m: 0.0, east_m: 60.0, altitude_m: 20.0}
+  - {north_m: 0.0, east_m: 120.0, altitude_m: 20.0}
+  - {north_m: 300.0, east_m: 120.0, altitude_m: 20.0}
+cas:
+  enabled: true
+  critical_distance_m: 10.0
+  min_surface_distance_m: 15.0
+  reflexive_backtrack_m: 30.0
+  reflexive_climb_m: 30.0
+  edge_distance_m: 20.0
+current: {north_mps: 0.0, east_mps: 0.0}
+max_time_s: 1500
+seed: 1
+

@@ -1,0 +1,189 @@
+#include "auvsil/gnc/bottom_follower.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <Eigen/Eigenvalues>
+
+#include "auvsil/math/riccati.hpp"
+
+namespace auvsil::gnc {
+
+void bottom_follower_model(const PitchLoop& pl, double u0_mps, Eigen::Matrix3d& A,
+                           Eigen::Vector3d& b) {
+  // eq. 7.1.7: states [h theta_rel q], input theta_ref
+  const double I = pl.inertia_kgm2;
+  A << 0, u0_mps, 0,  //
+      0, 0, 1,        //
+      0, -pl.kp_nm_per_rad / I, -(pl.damping_nms + pl.kd_nms_per_rad) / I;
+  b << 0, 0, pl.kp_nm_per_rad / I;
+}
+
+OuterLoopGains design_outer_loop(const PitchLoop& pl, double u0_mps, const OuterLoopDesign& d) {
+  if (!(u0_mps > 0.0) || !(pl.inertia_kgm2 > 0.0) || !(pl.kp_nm_per_rad > 0.0))
+    throw std::invalid_argument("outer loop design: needs u0 > 0 and a pitch loop with Kp > 0");
+  if (!(d.slowdown >= 1.0) || !(d.zeta > 0.0 && d.zeta <= 1.0) || !(d.third_pole_factor > 0.0))
+    throw std::invalid_argument(
+        "outer loop design: slowdown >= 1, 0 < zeta <= 1, third_pole_factor > 0");
+  if (!(pl.slowest_pole_real < 0.0))
+    throw std::invalid_argument("outer loop design: the inner pitch loop is not stable");
+  Eigen::Matrix3d A;
+  Eigen::Vector3d b;
+  bottom_follower_model(pl, u0_mps, A, b);
+  const double sigma_in = -pl.slowest_pole_real;
+  const double sigma_out = sigma_in / d.slowdown;
+  std::vector<std::complex<double>> poles;
+  if (d.keep_pitch_poles) {
+    const Eigen::Vector2cd inner = A.bottomRightCorner<2, 2>().eigenvalues();
+    poles = {{-sigma_out, 0.0}, inner(0), inner(1)};
+    if (std::abs(inner(0).imag()) > 0.0) poles[2] = std::conj(inner(0));  // exact pair
+  } else {
+    poles = math::second_order_poles(sigma_out / d.zeta, d.zeta);
+    poles.emplace_back(-d.third_pole_factor * sigma_in, 0.0);
+  }
+  const Eigen::RowVector3d k = math::place_poles(A, b, poles);
+  OuterLoopGains g;
+  // theta_ref = -k x + k_h h_ref: the feedback of eq. 7.1.8
+  g.l_h = k(0);
+  g.l_theta = k(1);
+  g.l_q = k(2);
+  g.poles = (A - b * k).eigenvalues();
+  return g;
+}
+
+double relative_bottom_angle(double vertical_m, double range_m, double depression_rad) {
+  // Points in the body x-z plane (z down): below (0, h_v), ahead (r cos a, r sin a).
+  // The bottom rises ahead (positive angle) when the point ahead lies higher.
+  return std::atan2(vertical_m - range_m * std::sin(depression_rad),
+                    range_m * std::cos(depression_rad));
+}
+
+double relative_bottom_angle(double vertical_m, double vx_m, double vz_m, double range_m,
+                             double depression_rad, double fx_m, double fz_m) {
+  const double xb = vx_m, zb = vz_m + vertical_m;  // point below the vertical altimeter
+  const double xa = fx_m + range_m * std::cos(depression_rad);
+  const double za = fz_m + range_m * std::sin(depression_rad);
+  return std::atan2(zb - za, xa - xb);
+}
+
+VerticalOutput vertical_pitch_ref(const VerticalRequest& req, const NavState& s,
+                                  const BottomFollower& bf, const DepthController& dc, double t_s,
+                                  double pitch_limit_rad) {
+  VerticalOutput o;
+  const double min_depth = std::isfinite(req.min_depth_m) ? req.min_depth_m : 0.0;
+  switch (req.mode) {
+    case VerticalMode::kPitch:
+      o.pitch_ref_rad = std::isfinite(req.pitch_ref_rad) ? req.pitch_ref_rad : 0.0;
+      break;
+    case VerticalMode::kDepth:
+      o.pitch_ref_rad = dc.pitch_ref(s, std::max(req.depth_ref_m, min_depth));
+      break;
+    case VerticalMode::kAltitude: {
+      const double th_bf = bf.pitch_ref(s, req.altitude_ref_m, t_s);
+      const double th_dc = dc.pitch_ref(s, min_depth);
+      o.depth_limited = th_dc < th_bf;
+      o.pitch_ref_rad = std::min(th_bf, th_dc);
+      break;
+    }
+  }
+  o.pitch_ref_rad = std::clamp(o.pitch_ref_rad, -pitch_limit_rad, pitch_limit_rad);
+  return o;
+}
+
+BottomFollower::BottomFollower(const BottomFollowerConfig& cfg, const OuterLoopGains& gains)
+    : cfg_(cfg), g_(gains) {
+  if (!(cfg_.derivative_filter_s >= 0.0) || !(cfg_.pitch_limit_rad > 0.0) ||
+      !(cfg_.blind_timeout_s > 0.0) || !(cfg_.min_speed_mps > 0.0))
+    throw std::invalid_argument("bottom follower: bad configuration");
+}
+
+void BottomFollower::measure(const AltimeterReading& r, const NavState& s) {
+  if (!std::isfinite(r.t_s) || !std::isfinite(s.pitch_rad)) return;
+  double hv = 0.0;
+  bool have = false;
+  no_return_ = false;
+  if (r.vertical_valid && std::isfinite(r.vertical_m) && r.vertical_m >= 0.0) {
+    hv = r.vertical_m;
+    have = true;
+  } else if (r.vertical_no_return && std::isfinite(r.max_range_m) && r.max_range_m > 0.0) {
+    hv = r.max_range_m;  // at least this far
+    have = true;
+    no_return_ = true;
+  }
+  if (have) {
+    // eq. 7.1.1, from the body origin (the altimeter sits vertical_mount_z_m below it)
+    const double h = (hv + cfg_.vertical_mount_z_m) * std::cos(s.pitch_rad);
+    if (have_h_) {
+      const double dt = r.t_s - t_last_h_;
+      if (dt > 1e-6) {
+        const double raw = (h - h_) / dt;
+        const double a = dt / (cfg_.derivative_filter_s + dt);
+        hdot_ += a * (raw - hdot_);
+      }
+    } else {
+      hdot_ = 0.0;
+    }
+    h_ = h;
+    t_last_h_ = r.t_s;
+    t_valid_ = r.t_s;
+    have_h_ = true;
+  }
+  // Feedforward theta_rel (figure 7.2): the steepest of forward altimeter and FLS centre beam.
+  ff_valid_ = false;
+  ff_ = 0.0;
+  theta_rel_meas_ = 0.0;
+  if (r.vertical_valid && std::isfinite(r.vertical_m)) {
+    double best = -1e9;
+    if (cfg_.use_forward_altimeter && r.forward_valid && std::isfinite(r.forward_m) &&
+        r.forward_m > 0.0) {
+      best = std::max(best, relative_bottom_angle(r.vertical_m, cfg_.vertical_mount_x_m,
+                                                  cfg_.vertical_mount_z_m, r.forward_m,
+                                                  cfg_.forward_altimeter_depression_rad,
+                                                  cfg_.forward_mount_x_m, cfg_.forward_mount_z_m));
+      ff_valid_ = true;
+    }
+    if (cfg_.use_fls && r.fls_valid && std::isfinite(r.fls_m) && r.fls_m > 0.0 &&
+        std::isfinite(r.fls_elevation_rad)) {
+      best = std::max(best,
+                      relative_bottom_angle(r.vertical_m, cfg_.vertical_mount_x_m,
+                                            cfg_.vertical_mount_z_m, r.fls_m, -r.fls_elevation_rad,
+                                            cfg_.fls_mount_x_m, cfg_.fls_mount_z_m));
+      ff_valid_ = true;
+    }
+    if (ff_valid_) {
+      theta_rel_meas_ = best;
+      ff_ = std::max(0.0, best + s.pitch_rad);  // never feed forward a negative angle
+    }
+  }
+}
+
+bool BottomFollower::blind(double t_s) const {
+  return !have_h_ || (t_s - t_valid_) > cfg_.blind_timeout_s;
+}
+
+double BottomFollower::pitch_ref(const NavState& s, double altitude_ref_m, double t_s) const {
+  if (blind(t_s) || !std::isfinite(altitude_ref_m)) return 0.0;  // level flight when blind
+  const double u = std::max(std::abs(s.u_mps), cfg_.min_speed_mps);
+  const double theta_rel_fb = std::clamp(hdot_ / u, -1.0, 1.0);  // eq. 7.1.6
+  const double fb =
+      -g_.l_h * (h_ - altitude_ref_m) - g_.l_theta * theta_rel_fb - g_.l_q * s.q_radps;  // 7.1.8
+  const double out = fb + ff_;  // eq. 7.1.9
+  const double lo =
+      no_return_ ? -std::min(cfg_.no_return_dive_rad, cfg_.pitch_limit_rad) : -cfg_.pitch_limit_rad;
+  return std::clamp(out, lo, cfg_.pitch_limit_rad);
+}
+
+DepthController::DepthController(const OuterLoopGains& gains, double pitch_limit_rad)
+    : g_(gains), limit_(pitch_limit_rad) {
+  if (!(limit_ > 0.0)) throw std::invalid_argument("depth controller: pitch limit must be > 0");
+}
+
+double DepthController::pitch_ref(const NavState& s, double depth_ref_m) const {
+  if (!std::isfinite(depth_ref_m) || !std::isfinite(s.depth_m)) return 0.0;
+  const double th =
+      g_.l_h * (s.depth_m - depth_ref_m) - g_.l_theta * s.pitch_rad - g_.l_q * s.q_radps;
+  return std::clamp(th, -limit_, limit_);
+}
+
+}  // namespace auvsil::gnc

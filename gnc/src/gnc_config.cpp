@@ -1,0 +1,140 @@
+#include "auvsil/gnc/gnc_config.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace auvsil::gnc {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+YAML::Node merge(const YAML::Node& base, const YAML::Node& over) {
+  if (!over || over.IsNull()) return YAML::Clone(base);
+  if (!base || !base.IsMap() || !over.IsMap()) return YAML::Clone(over);
+  YAML::Node out = YAML::Clone(base);
+  for (const auto& kv : over) {
+    const std::string key = kv.first.as<std::string>();
+    out[key] = merge(base[key], kv.second);
+  }
+  return out;
+}
+
+NavErrorSpec nav_errors(const config::Node& n, bool nonneg) {
+  n.only_keys({"position_m", "depth_m", "attitude_deg", "velocity_mps", "rate_degps"});
+  const double lo = nonneg ? 0.0 : -1e3;
+  NavErrorSpec s;
+  s.position_m = n.number_or("position_m", 0.0, lo, 1e3);
+  s.depth_m = n.number_or("depth_m", 0.0, lo, 1e3);
+  s.attitude_rad = n.number_or("attitude_deg", 0.0, nonneg ? 0.0 : -30.0, 30.0) * kDeg;
+  s.velocity_mps = n.number_or("velocity_mps", 0.0, nonneg ? 0.0 : -10.0, 10.0);
+  s.rate_radps = n.number_or("rate_degps", 0.0, nonneg ? 0.0 : -100.0, 100.0) * kDeg;
+  return s;
+}
+
+OuterLoopDesign outer(const config::Node& n) {
+  n.only_keys({"slowdown", "keep_pitch_poles", "zeta", "third_pole_factor"});
+  OuterLoopDesign d;
+  d.keep_pitch_poles = n.boolean_or("keep_pitch_poles", true);
+  d.slowdown = n.number_or("slowdown", 8.0, 1.0, 100.0);
+  d.zeta = n.number_or("zeta", 1.0, 0.1, 1.0);
+  d.third_pole_factor = n.number_or("third_pole_factor", 1.0, 0.05, 20.0);
+  return d;
+}
+
+}  // namespace
+
+GncConfig parse_gnc_config(const config::Node& root) {
+  root.only_keys({"rate_hz", "linearisation_speed_mps", "navigation", "guidance", "autopilot",
+                  "bottom_follower", "depth_controller"});
+  GncConfig c;
+  root.number_or("rate_hz", 50.0, 50.0, 50.0);
+  c.u0_mps = root.number_or("linearisation_speed_mps", 2.0474, 0.5, 5.0);
+
+  if (auto nav = root.maybe_child("navigation")) {
+    nav->only_keys({"noise_std", "bias"});
+    if (auto s = nav->maybe_child("noise_std")) c.navigation.noise_std = nav_errors(*s, true);
+    if (auto b = nav->maybe_child("bias")) c.navigation.bias = nav_errors(*b, false);
+  }
+  if (auto g = root.maybe_child("guidance")) {
+    g->only_keys({"lookahead_m", "acceptance_radius_m", "integral", "integral_gain",
+                  "integral_limit_m", "integral_active_m", "switch_past_leg_end", "speed_mps"});
+    c.los.lookahead_m = g->number_or("lookahead_m", 15.0, 1.0, 500.0);
+    c.los.acceptance_radius_m = g->number_or("acceptance_radius_m", 10.0, 0.5, 500.0);
+    c.los.integral = g->boolean_or("integral", false);
+    c.los.integral_gain = g->number_or("integral_gain", 0.3, 0.0, 10.0);
+    c.los.integral_limit_m = g->number_or("integral_limit_m", 30.0, 0.0, 1000.0);
+    c.los.integral_active_m = g->number_or("integral_active_m", 10.0, 0.0, 1000.0);
+    c.los.switch_past_leg_end = g->boolean_or("switch_past_leg_end", true);
+    c.speed_ref_mps = g->number_or("speed_mps", 2.05, 0.0, 3.0);
+  }
+  auto& a = c.autopilot;
+  if (auto n = root.maybe_child("autopilot")) {
+    n->only_keys({"type", "priority", "torque_q_diag", "torque_r_diag", "rudder_q_diag", "rudder_r",
+                  "integral_roll_q", "integral_roll_limit_rads", "fl_roll_q", "fl_roll_r",
+                  "fl_accel_filter_s", "euler_rate_derivative", "schedule_fins_with_speed",
+                  "min_schedule_speed_mps", "pitch_limit_deg", "propeller_max_rps"});
+    a.kind = autopilot_kind_from_string(n->choice_or(
+        "type", "lq_torque_alloc",
+        {"lq_rudder", "lq_torque_alloc", "lq_integral_roll", "feedback_linearization"}));
+    c.priority = n->choice_or("priority", "roll", {"roll", "pitch_yaw"}) == "roll"
+                     ? Priority::kRoll
+                     : Priority::kPitchYaw;
+    const auto tq = n->numbers("torque_q_diag", 6, 0.0, 1e9);
+    const auto tr = n->numbers("torque_r_diag", 3, 1e-9, 1e9);
+    const auto rq = n->numbers("rudder_q_diag", 6, 0.0, 1e9);
+    const auto fq = n->numbers("fl_roll_q", 2, 0.0, 1e9);
+    for (int i = 0; i < 6; ++i) a.torque_q[i] = tq[i], a.rudder_q[i] = rq[i];
+    for (int i = 0; i < 3; ++i) a.torque_r[i] = tr[i];
+    a.fl_roll_q = {fq[0], fq[1]};
+    a.rudder_r = n->number_or("rudder_r", 1.0, 1e-9, 1e9);
+    a.integral_roll_q = n->number_or("integral_roll_q", 1000.0, 0.0, 1e9);
+    a.integral_roll_limit_rads = n->number_or("integral_roll_limit_rads", 0.5, 0.0, 100.0);
+    a.fl_roll_r = n->number_or("fl_roll_r", 1.0, 1e-9, 1e9);
+    a.fl_accel_filter_s = n->number_or("fl_accel_filter_s", 0.1, 0.0, 5.0);
+    a.euler_rate_derivative = n->boolean_or("euler_rate_derivative", true);
+    a.schedule_fins_with_speed = n->boolean_or("schedule_fins_with_speed", true);
+    a.min_schedule_speed_mps = n->number_or("min_schedule_speed_mps", 0.5, 0.05, 5.0);
+    a.pitch_limit_rad = n->number_or("pitch_limit_deg", 60.0, 1.0, 80.0) * kDeg;
+    a.propeller_max_rps = n->number_or("propeller_max_rps", 5.0, 0.0, 100.0);
+  } else {
+    throw config::ConfigError(root.where("autopilot") + ": missing (the LQ weights live there)");
+  }
+  auto& b = c.bottom_follower;
+  b.pitch_limit_rad = a.pitch_limit_rad;
+  if (auto n = root.maybe_child("bottom_follower")) {
+    n->only_keys({"use_forward_altimeter", "use_fls", "forward_altimeter_depression_deg",
+                  "derivative_filter_s", "blind_timeout_s", "no_return_dive_deg", "slowdown",
+                  "keep_pitch_poles", "zeta", "third_pole_factor", "vertical_altimeter_mount_m",
+                  "forward_altimeter_mount_m", "fls_mount_m"});
+    b.use_forward_altimeter = n->boolean_or("use_forward_altimeter", true);
+    b.use_fls = n->boolean_or("use_fls", true);
+    b.forward_altimeter_depression_rad =
+        n->number_or("forward_altimeter_depression_deg", 45.0, 5.0, 85.0) * kDeg;
+    b.derivative_filter_s = n->number_or("derivative_filter_s", 0.5, 0.0, 10.0);
+    b.blind_timeout_s = n->number_or("blind_timeout_s", 2.0, 0.1, 60.0);
+    auto mount = [&](const char* key, double& x, double& z) {
+      if (!n->has(key)) return;
+      const auto v = n->numbers(key, 2, -10.0, 10.0);
+      x = v[0];
+      z = v[1];
+    };
+    mount("vertical_altimeter_mount_m", b.vertical_mount_x_m, b.vertical_mount_z_m);
+    mount("forward_altimeter_mount_m", b.forward_mount_x_m, b.forward_mount_z_m);
+    mount("fls_mount_m", b.fls_mount_x_m, b.fls_mount_z_m);
+    b.no_return_dive_rad = n->number_or("no_return_dive_deg", 20.0, 0.0, 80.0) * kDeg;
+    c.bottom_follower_design.slowdown = n->number_or("slowdown", 8.0, 1.0, 100.0);
+    c.bottom_follower_design.keep_pitch_poles = n->boolean_or("keep_pitch_poles", true);
+    c.bottom_follower_design.zeta = n->number_or("zeta", 1.0, 0.1, 1.0);
+    c.bottom_follower_design.third_pole_factor = n->number_or("third_pole_factor", 1.0, 0.05, 20.0);
+  }
+  if (auto n = root.maybe_child("depth_controller")) c.depth_design = outer(*n);
+  return c;
+}
+
+GncConfig load_gnc_config(const std::string& path, const YAML::Node& overrides) {
+  config::Node file = config::Node::load_file(path);
+  if (!overrides || overrides.IsNull()) return parse_gnc_config(file);
+  return parse_gnc_config(config::Node(merge(file.yaml(), overrides), path + " (+ scenario gnc:)"));
+}
+
+}  // namespace auvsil::gnc

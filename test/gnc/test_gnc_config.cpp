@@ -1,0 +1,84 @@
+// config/gnc/gnc.yaml loading and the gnc scenarios.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+
+#include <gtest/gtest.h>
+
+#include "auvsil/config/scenario.hpp"
+#include "auvsil/gnc/gnc_config.hpp"
+
+using namespace auvsil;
+using namespace auvsil::gnc;
+
+namespace {
+const std::string kConfig = AUVSIL_CONFIG_DIR;
+std::string write_tmp(const std::string& name, const std::string& text) {
+  const auto p = std::filesystem::temp_directory_path() / name;
+  std::ofstream(p) << text;
+  return p.string();
+}
+std::string with_replaced(const std::string& from, const std::string& to) {
+  std::ifstream f(kConfig + "/gnc/gnc.yaml");
+  std::string s((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  const auto at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) s.replace(at, from.size(), to);
+  return s;
+}
+}  // namespace
+
+TEST(GncConfig, RepoFileLoads) {
+  const GncConfig c = load_gnc_config(kConfig + "/gnc/gnc.yaml");
+  EXPECT_EQ(c.los.lookahead_m, 15.0);
+  EXPECT_EQ(c.los.acceptance_radius_m, 10.0);
+  EXPECT_NEAR(c.autopilot.pitch_limit_rad, 60.0 * std::numbers::pi / 180.0, 1e-12);
+  EXPECT_EQ(c.autopilot.kind, AutopilotKind::kLqTorqueAlloc);
+  EXPECT_EQ(c.priority, Priority::kRoll);
+  EXPECT_EQ(c.bottom_follower_design.slowdown, 8.0);
+  EXPECT_NEAR(c.bottom_follower.forward_mount_x_m, 1.5, 1e-12);
+}
+
+TEST(GncConfig, ScenarioOverridesMergeOverTheFile) {
+  YAML::Node over = YAML::Load("{guidance: {integral: true}, autopilot: {type: lq_rudder}}");
+  const GncConfig c = load_gnc_config(kConfig + "/gnc/gnc.yaml", over);
+  EXPECT_TRUE(c.los.integral);
+  EXPECT_EQ(c.los.lookahead_m, 15.0);  // untouched keys stay
+  EXPECT_EQ(c.autopilot.kind, AutopilotKind::kLqRudder);
+}
+
+TEST(GncConfig, BadValuesNameTheKey) {
+  auto expect_error = [](const std::string& text, const std::string& key) {
+    const std::string p = write_tmp("gnc_bad.yaml", text);
+    try {
+      load_gnc_config(p);
+      ADD_FAILURE() << "no error for " << key;
+    } catch (const runtime::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  };
+  expect_error(with_replaced("lookahead_m: 15.0", "lookahed_m: 15.0"), "lookahed_m");
+  expect_error(with_replaced("lookahead_m: 15.0", "lookahead_m: -3"), "lookahead_m");
+  expect_error(with_replaced("type: lq_torque_alloc", "type: pid"), "type");
+  expect_error(with_replaced("pitch_limit_deg: 60.0", "pitch_limit_deg: .nan"), "pitch_limit_deg");
+  expect_error(with_replaced("torque_r_diag: [1.0, 1.0, 1.0]", "torque_r_diag: [1.0, 1.0]"),
+               "torque_r_diag");
+}
+
+TEST(GncScenarios, AllLoad) {
+  for (const char* name : {"autopilot_step", "lawnmower", "lawnmower_current",
+                           "lawnmower_current_ilos", "lawnmower_gentle"}) {
+    const config::Scenario s = config::load_scenario(kConfig + "/scenarios/" + name + ".yaml");
+    EXPECT_TRUE(std::filesystem::exists(s.terrain.bottom_path)) << name;
+    YAML::Node over;
+    if (auto b = s.block("gnc")) over = b->yaml();
+    const GncConfig c = load_gnc_config(kConfig + "/gnc/gnc.yaml", over);
+    EXPECT_EQ(c.los.integral, std::string(name) == "lawnmower_current_ilos") << name;
+  }
+  const config::Scenario a = config::load_scenario(kConfig + "/scenarios/autopilot_step.yaml");
+  ASSERT_EQ(a.reference_steps.size(), 1u);
+  EXPECT_NEAR(a.reference_steps[0].yaw_rad, std::numbers::pi / 2, 1e-12);
+  EXPECT_NEAR(a.reference_steps[0].pitch_rad, std::numbers::pi / 4, 1e-12);
+  EXPECT_TRUE(a.waypoints.empty());
+}

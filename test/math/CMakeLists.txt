@@ -1,0 +1,3 @@
+add_executable(test_math_riccati test_riccati.cpp)
+target_link_libraries(test_math_riccati PRIVATE auvsil_math GTest::gtest_main)
+gtest_discover_tests(test_math_riccati)

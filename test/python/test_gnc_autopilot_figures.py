@@ -1,0 +1,91 @@
+"""tools/auvsil/autopilot_figures.py: metrics on known step responses, CSV round trip, plots."""
+
+import csv
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from auvsil import autopilot_figures as af
+
+REPO = Path(__file__).resolve().parents[2]
+
+
+def synthetic_run(name="lq_torque_alloc_roll", tau=3.0, roll_peak=0.01, pitch_offset=0.02):
+    """First-order responses to a step at t = 10 s: yaw 90 deg, pitch 45 deg."""
+    t = np.arange(0.0, 80.0, 0.02)
+    s = np.clip(t - 10.0, 0.0, None)
+    step = (t >= 10.0).astype(float)
+    yaw_ref = step * math.pi / 2
+    pitch_ref = step * math.pi / 4
+    yaw = yaw_ref * (1 - np.exp(-s / tau))
+    pitch = (pitch_ref - pitch_offset * step) * (1 - np.exp(-s / tau))
+    roll = roll_peak * np.exp(-s / 5.0) * np.sin(s) * step
+    return af.Run(name, t, roll, pitch, yaw, np.zeros_like(t), pitch_ref, yaw_ref,
+                  np.zeros((len(t), 4)))
+
+
+def test_metrics_of_first_order_responses():
+    m = af.metrics(synthetic_run(tau=3.0))
+    # 90 % rise of a first-order lag: tau ln 10; yaw settles into 5 %: tau ln 20.
+    assert m.yaw_rise_s == pytest.approx(3.0 * math.log(10), abs=0.03)
+    assert m.yaw_settling_s == pytest.approx(3.0 * math.log(20), abs=0.03)
+    assert m.steady_pitch_error_rad == pytest.approx(0.02, abs=1e-4)
+    assert m.steady_yaw_error_rad < 1e-6
+    assert 0.003 < m.peak_roll_rad <= 0.01
+
+
+def test_unsettled_run_reports_none_and_flat_references_fail():
+    r = synthetic_run(tau=200.0)
+    m = af.metrics(r)
+    assert m.yaw_settling_s is None and m.yaw_rise_s is None
+    r.pitch_ref[:] = 0.0
+    r.yaw_ref[:] = 0.0
+    with pytest.raises(af.FigureError):
+        af.metrics(r)
+
+
+def test_csv_round_trip_table_and_plot(tmp_path):
+    r = synthetic_run("lq_rudder")
+    path = tmp_path / "autopilot_lq_rudder.csv"
+    cols = ["t_s", "roll_rad", "pitch_rad", "yaw_rad", "roll_ref_rad", "pitch_ref_rad",
+            "yaw_ref_rad", "fin_top_rad", "fin_bottom_rad", "fin_port_rad", "fin_starboard_rad"]
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(cols)
+        for i in range(len(r.t_s)):
+            w.writerow([r.t_s[i], r.roll[i], r.pitch[i], r.yaw[i], 0, r.pitch_ref[i],
+                        r.yaw_ref[i], 0, 0, 0, 0])
+    back = af.read_csv_run(path)
+    assert back.name == "lq_rudder"
+    assert af.metrics(back).peak_roll_rad == pytest.approx(af.metrics(r).peak_roll_rad)
+    assert af.main(["--csv-dir", str(tmp_path), "--out", str(tmp_path / "out")]) == 0
+    assert (tmp_path / "out" / "autopilot_lq_rudder.png").stat().st_size > 1000
+    assert "lq_rudder" in (tmp_path / "out" / "autopilot_table.md").read_text()
+
+
+def test_bad_csv_is_a_clear_error(tmp_path, capsys):
+    (tmp_path / "autopilot_x.csv").write_text("t_s,roll_rad\n0,0\n")
+    assert af.main(["--csv-dir", str(tmp_path), "--out", str(tmp_path / "o")]) == 1
+    assert "missing column" in capsys.readouterr().err
+
+
+def _sim():
+    try:
+        return af.find_sim()
+    except af.FigureError:
+        return None
+
+
+@pytest.mark.skipif(_sim() is None, reason="auvsil_gnc_sim not built")
+def test_the_real_autopilot_table(tmp_path):
+    out = tmp_path / "figs"
+    assert af.main(["--sim", str(_sim()), "--config-dir", str(REPO / "config"),
+                    "--out", str(out)]) == 0
+    import json
+
+    rows = {m["name"]: m for m in json.loads((out / "autopilot_table.json").read_text())}
+    assert rows["lq_rudder"]["peak_roll_rad"] >= 10 * rows["lq_torque_alloc_roll"]["peak_roll_rad"]
+    assert rows["feedback_linearization"]["steady_roll_rad"] < 0.001
+    for m in rows.values():
+        assert m["steady_pitch_error_rad"] <= 0.035

@@ -1,0 +1,285 @@
+"""The thesis's autopilot test (chapter 5) as a table and figures like 5.1 to 5.4.
+
+``python -m auvsil.autopilot_figures [--csv-dir DIR | --log LOG ...] [--out DIR]``
+
+Without ``--csv-dir`` or ``--log`` it runs ``auvsil_gnc_sim`` (the in-process
+closed loop of the plant and gnc libraries, built into ``build/<preset>/bin``),
+which writes one CSV per autopilot. ``--log`` takes LCM logs of real runs of
+``config/scenarios/autopilot_step.yaml`` (STATE_EST and GUIDANCE; the references
+come from GUIDANCE, which carries the reference steps).
+
+Writes ``DIR/autopilot_table.md`` and ``.json`` (peak roll, steady roll, steady
+pitch and yaw errors, 90 % rise and 5 % settling times of pitch and yaw) and
+``DIR/autopilot_<name>.png`` (roll, pitch, yaw with references in red and
+measurements in blue, and the four fins), and prints the table.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from . import REPO_ROOT  # noqa: E402
+
+STEADY_WINDOW_S = 10.0  # the last 10 s of a run count as steady state
+SETTLE_BAND = 0.05  # settling: stays within 5 % of the step
+RISE_FRACTION = 0.9
+
+CASE_TITLES = {
+    "lq_rudder": "LQ rudder control (5.2, cf. fig. 5.1)",
+    "lq_torque_alloc_roll": "LQ torque + allocation, roll priority (5.3, cf. fig. 5.2)",
+    "lq_torque_alloc_pitch_yaw": "LQ torque + allocation, pitch/yaw priority (5.3)",
+    "lq_integral_roll": "LQ with integrated roll (5.4, cf. fig. 5.3)",
+    "feedback_linearization": "Feedback-linearising roll control (5.5, cf. fig. 5.4)",
+}
+
+
+class FigureError(RuntimeError):
+    """Missing input or a run that cannot be evaluated."""
+
+
+@dataclass
+class Run:
+    name: str
+    t_s: np.ndarray
+    roll: np.ndarray
+    pitch: np.ndarray
+    yaw: np.ndarray
+    roll_ref: np.ndarray
+    pitch_ref: np.ndarray
+    yaw_ref: np.ndarray
+    fins: np.ndarray | None = None  # (n, 4) actual fins [rad], top bottom port starboard
+
+
+@dataclass
+class Metrics:
+    name: str
+    peak_roll_rad: float
+    steady_roll_rad: float
+    steady_pitch_error_rad: float
+    steady_yaw_error_rad: float
+    pitch_rise_s: float | None
+    yaw_rise_s: float | None
+    pitch_settling_s: float | None
+    yaw_settling_s: float | None
+
+
+def wrap_pi(a):
+    return (np.asarray(a) + math.pi) % (2.0 * math.pi) - math.pi
+
+
+def step_time(run: Run) -> float:
+    """First time a pitch or yaw reference differs from its initial value."""
+    moved = (np.abs(run.pitch_ref - run.pitch_ref[0]) > 1e-9) | (
+        np.abs(wrap_pi(run.yaw_ref - run.yaw_ref[0])) > 1e-9
+    )
+    if not moved.any():
+        raise FigureError(f"{run.name}: the references never step")
+    return float(run.t_s[np.argmax(moved)])
+
+
+def _rise(t, x, x0, target, t0):
+    """Time after t0 to first reach RISE_FRACTION of the step x0 -> target."""
+    span = target - x0
+    if abs(span) < 1e-12:
+        return None
+    done = (t >= t0) & ((x - (x0 + RISE_FRACTION * span)) * np.sign(span) >= 0)
+    return float(t[np.argmax(done)] - t0) if done.any() else None
+
+
+def _settle(t, err, band, t0):
+    """Time after t0 of the last sample outside the band (None: never settles in the run)."""
+    after = t >= t0
+    outside = after & (np.abs(err) > band)
+    if not outside.any():
+        return 0.0
+    last = t[outside][-1]
+    return None if last >= t[-1] - 1e-9 else float(last - t0)
+
+
+def metrics(run: Run) -> Metrics:
+    if len(run.t_s) < 10:
+        raise FigureError(f"{run.name}: too few samples")
+    t0 = step_time(run)
+    t = run.t_s
+    after = t >= t0
+    steady = t >= t[-1] - STEADY_WINDOW_S
+    pitch_err = run.pitch - run.pitch_ref
+    yaw_err = wrap_pi(run.yaw - run.yaw_ref)
+    i0 = max(int(np.argmax(after)) - 1, 0)
+    pitch_step = float(run.pitch_ref[-1] - run.pitch[i0])
+    yaw_step = float(wrap_pi(run.yaw_ref[-1] - run.yaw[i0]))
+    return Metrics(
+        name=run.name,
+        peak_roll_rad=float(np.max(np.abs(run.roll[after]))),
+        steady_roll_rad=float(np.mean(np.abs(run.roll[steady] - run.roll_ref[steady]))),
+        steady_pitch_error_rad=float(np.mean(np.abs(pitch_err[steady]))),
+        steady_yaw_error_rad=float(np.mean(np.abs(yaw_err[steady]))),
+        pitch_rise_s=_rise(t, run.pitch, float(run.pitch[i0]), float(run.pitch_ref[-1]), t0),
+        yaw_rise_s=_rise(t, np.unwrap(run.yaw), float(run.yaw[i0]), float(run.yaw[i0]) + yaw_step,
+                         t0),
+        pitch_settling_s=_settle(t, pitch_err, SETTLE_BAND * abs(pitch_step), t0),
+        yaw_settling_s=_settle(t, yaw_err, SETTLE_BAND * abs(yaw_step), t0),
+    )
+
+
+def read_csv_run(path: Path) -> Run:
+    try:
+        with open(path, newline="") as f:
+            rows = list(csv.DictReader(f))
+    except OSError as e:
+        raise FigureError(f"{path}: cannot read: {e.strerror}") from e
+    if not rows:
+        raise FigureError(f"{path}: no samples")
+
+    def col(name):
+        try:
+            return np.array([float(r[name]) for r in rows])
+        except (KeyError, ValueError) as e:
+            raise FigureError(f"{path}: bad or missing column {name!r}") from e
+
+    name = path.stem.removeprefix("autopilot_")
+    fins = np.column_stack([col(f"fin_{k}_rad") for k in ("top", "bottom", "port", "starboard")])
+    return Run(name, col("t_s"), col("roll_rad"), col("pitch_rad"), col("yaw_rad"),
+               col("roll_ref_rad"), col("pitch_ref_rad"), col("yaw_ref_rad"), fins)
+
+
+def read_log_run(path: Path) -> Run:
+    from .logs import LogError, read_log
+
+    try:
+        log = read_log(path, channels=["STATE_EST", "GUIDANCE"])
+    except LogError as e:
+        raise FigureError(str(e)) from e
+    if "STATE_EST" not in log or "GUIDANCE" not in log:
+        raise FigureError(f"{path}: needs STATE_EST and GUIDANCE")
+    est, gd = log["STATE_EST"], log["GUIDANCE"]
+    t = np.asarray(est["utime"], dtype=float) * 1e-6
+    tg = np.asarray(gd["utime"], dtype=float) * 1e-6
+    # Hold each GUIDANCE reference until the next one (zero-order hold).
+    idx = np.clip(np.searchsorted(tg, t, side="right") - 1, 0, len(tg) - 1)
+    yaw_ref = np.asarray(gd["yaw_ref_rad"])[idx]
+    pitch_ref = np.asarray(gd["pitch_ref_rad"])[idx]
+    fins = np.asarray(est["fin_rad"]) if "fin_rad" in est else None
+    return Run(path.parent.name or path.stem, t, np.asarray(est["roll_rad"]),
+               np.asarray(est["pitch_rad"]), np.asarray(est["yaw_rad"]), np.zeros_like(t),
+               pitch_ref, yaw_ref, fins)
+
+
+def find_sim() -> Path:
+    preset = os.environ.get("AUVSIL_PRESET", "release")
+    for p in (REPO_ROOT / "build" / preset / "bin" / "auvsil_gnc_sim",
+              *sorted((REPO_ROOT / "build").glob("*/bin/auvsil_gnc_sim"))):
+        if p.is_file() and os.access(p, os.X_OK):
+            return p
+    raise FigureError("auvsil_gnc_sim not found under build/*/bin (build the gnc target first)")
+
+
+def run_sim(sim: Path, out: Path, config_dir: Path | None) -> list[Path]:
+    cmd = [str(sim), "--out", str(out)]
+    if config_dir:
+        cmd += ["--config-dir", str(config_dir)]
+    res = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    if res.returncode != 0:
+        raise FigureError(f"{sim} failed: {res.stderr.strip()}")
+    return sorted(out.glob("autopilot_*.csv"))
+
+
+def table_markdown(ms: list[Metrics]) -> str:
+    def f(v, d=2):
+        return "n/a" if v is None else f"{v:.{d}f}"
+
+    lines = [
+        "| autopilot | peak roll [rad] | steady roll [rad] | steady pitch error [rad] | "
+        "steady yaw error [rad] | pitch rise 90 % [s] | yaw rise 90 % [s] | "
+        "pitch settling 5 % [s] | yaw settling 5 % [s] |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for m in ms:
+        lines.append(
+            f"| {m.name} | {m.peak_roll_rad:.5f} | {m.steady_roll_rad:.6f} | "
+            f"{m.steady_pitch_error_rad:.4f} | {m.steady_yaw_error_rad:.4f} | "
+            f"{f(m.pitch_rise_s)} | {f(m.yaw_rise_s)} | {f(m.pitch_settling_s)} | "
+            f"{f(m.yaw_settling_s)} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def plot_run(run: Run, path: Path) -> None:
+    n = 4 if run.fins is not None else 3
+    fig, axes = plt.subplots(n, 1, figsize=(8, 2.2 * n), sharex=True)
+    for ax, x, r, label in (
+        (axes[0], run.roll, run.roll_ref, "roll [rad]"),
+        (axes[1], run.pitch, run.pitch_ref, "pitch [rad]"),
+        (axes[2], np.unwrap(run.yaw), run.yaw_ref, "yaw [rad]"),
+    ):
+        ax.plot(run.t_s, r, "r-", lw=1.0, label="reference")
+        ax.plot(run.t_s, x, "b-", lw=1.2, label="measured")
+        ax.set_ylabel(label)
+        ax.grid(True, alpha=0.3)
+    axes[0].legend(loc="upper right", fontsize=8)
+    if run.fins is not None:
+        for k, lab in enumerate(("top", "bottom", "port", "starboard")):
+            axes[3].plot(run.t_s, np.degrees(run.fins[:, k]), lw=1.0, label=lab)
+        axes[3].set_ylabel("fins [deg]")
+        axes[3].legend(loc="upper right", fontsize=7, ncol=4)
+        axes[3].grid(True, alpha=0.3)
+    axes[-1].set_xlabel("time [s]")
+    fig.suptitle(CASE_TITLES.get(run.name, run.name), fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m auvsil.autopilot_figures", description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--csv-dir", type=Path, help="folder of autopilot_*.csv from auvsil_gnc_sim")
+    ap.add_argument("--log", type=Path, nargs="+", help="LCM logs of autopilot_step runs")
+    ap.add_argument("--sim", type=Path, help="auvsil_gnc_sim binary (default: build/*/bin)")
+    ap.add_argument("--config-dir", type=Path, help="config folder for auvsil_gnc_sim")
+    ap.add_argument("--out", type=Path, default=Path("autopilot_figures"))
+    a = ap.parse_args(argv)
+    try:
+        a.out.mkdir(parents=True, exist_ok=True)
+        if a.log:
+            runs = [read_log_run(p) for p in a.log]
+        else:
+            if a.csv_dir:
+                files = sorted(a.csv_dir.glob("autopilot_*.csv"))
+                if not files:
+                    raise FigureError(f"{a.csv_dir}: no autopilot_*.csv")
+            else:
+                files = run_sim(a.sim or find_sim(), a.out, a.config_dir)
+            runs = [read_csv_run(p) for p in files]
+        order = list(CASE_TITLES)
+        runs.sort(key=lambda r: order.index(r.name) if r.name in order else len(order))
+        ms = [metrics(r) for r in runs]
+        for r in runs:
+            plot_run(r, a.out / f"autopilot_{r.name}.png")
+    except FigureError as e:
+        print(f"autopilot_figures: {e}", file=sys.stderr)
+        return 1
+    md = table_markdown(ms)
+    (a.out / "autopilot_table.md").write_text(md)
+    (a.out / "autopilot_table.json").write_text(json.dumps([asdict(m) for m in ms], indent=2))
+    print(md, end="")
+    print(f"figures and table in {a.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
