@@ -23,7 +23,13 @@ ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 PRESET=${AUVSIL_PRESET:-release}
 BIN="$ROOT/build/$PRESET/bin"
 PY="$ROOT/.venv/bin/python"
-VENV_BIN="$ROOT/.venv/bin"
+# The lcm wheel's real executables (the .venv/bin entries are Python wrappers that
+# do not pass signals on, so a logger behind one would never flush and exit).
+lcm_bin() {
+  local dir
+  dir=$("$PY" -c "import lcm, os; print(os.path.realpath(os.path.join(os.path.dirname(lcm.__file__), '..', 'bin')))") || return 1
+  echo "$dir/$1"
+}
 
 usage() {
   sed -n '2,22p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
@@ -137,7 +143,7 @@ cmd_run() {
   rm -f "$out/run.lcmlog" "$out/metrics.json" "$out/clock.json"
 
   trap on_signal INT TERM
-  local t0=$SECONDS wall_start
+  local wall_start
   wall_start=$(date +%s.%N)
   local status_json clock_rc
   if [[ $host -eq 1 ]]; then
@@ -152,7 +158,7 @@ cmd_run() {
     local url
     url=$(new_url)
     echo "$url" >"$out/bus.url"
-    "$VENV_BIN/lcm-logger" --lcm-url="$url" -f -q "$out/run.lcmlog" >"$out/logs/lcm-logger.log" 2>&1 &
+    "$(lcm_bin lcm-logger)" --lcm-url="$url" -f -q "$out/run.lcmlog" >"$out/logs/lcm-logger.log" 2>&1 &
     LOGGER_PID=$!
     sleep 0.3
     kill -0 "$LOGGER_PID" 2>/dev/null || { cat "$out/logs/lcm-logger.log" >&2; die "lcm-logger did not start"; }
@@ -206,9 +212,15 @@ cmd_run() {
     fi
   fi
   trap - INT TERM
-  local wall_s
-  wall_s=$("$PY" -c "import sys; print(round(float(sys.argv[2]) - float(sys.argv[1]), 3))" "$wall_start" "$(date +%s.%N)")
   status_json=$(cat "$out/clock.json" 2>/dev/null || echo '{"status": "failed", "reason": "no summary"}')
+  # Wall time of the run itself (tick 0 to the stop) from the clock master's summary;
+  # the launcher's own span (with start-up) if there is none.
+  local wall_s
+  wall_s=$("$PY" -c "import json, sys
+try:
+    print(float(json.loads(sys.argv[1])['wall_time_s']))
+except (ValueError, KeyError):
+    print(round(float(sys.argv[3]) - float(sys.argv[2]), 3))" "$status_json" "$wall_start" "$(date +%s.%N)")
 
   if [[ ! -s $out/run.lcmlog ]]; then
     echo "sil.sh: the run wrote no log ($status_json)" >&2
@@ -265,7 +277,7 @@ cmd_replay() {
     live_pid=$!
     sleep 1
   fi
-  "$VENV_BIN/lcm-logplayer" --lcm-url="$url" --speed="$speed" "$log"
+  "$(lcm_bin lcm-logplayer)" --lcm-url="$url" --speed="$speed" "$log"
   [[ -n $live_pid ]] && { sleep 1; kill -INT "$live_pid" 2>/dev/null; wait "$live_pid" 2>/dev/null; }
   return 0
 }
@@ -279,7 +291,7 @@ cmd_spy() {
   esac
   local jar="$ROOT/build/$PRESET/lcmtypes/auvsil_lcmtypes.jar"
   [[ -f $jar ]] || die "spy: $jar missing; run tools/bootstrap.sh"
-  CLASSPATH="$jar${CLASSPATH:+:$CLASSPATH}" exec "$VENV_BIN/lcm-spy" --lcm-url="$url"
+  CLASSPATH="$jar${CLASSPATH:+:$CLASSPATH}" exec "$(lcm_bin lcm-spy)" --lcm-url="$url"
 }
 
 case "${1:-}" in

@@ -3,7 +3,7 @@
 name: smoke_flat
 terrain:
   bottom: terrain/flat_150m.asc
-start: {north_m: -20.0, east_m: 0.0, depth_m: 30, heading_deg: 0.0, speed_mps: 2.05}
+start: {north_m: -20.0, east_m: 0.0, depth_m: 125, heading_deg: 0.0, speed_mps: 2.05}
 waypoints:
   - {north_m: 180.0, east_m: 0.0, altitude_m: 20.0}
 cas:

@@ -49,7 +49,7 @@ def test_bus_with_ttl_or_other_provider_is_refused(url):
 def test_bad_scenario_is_refused_with_file_and_key(name, tmp_path):
     bad = tmp_path / "bad.yaml"
     src = (REPO / "config" / "scenarios" / "smoke_flat.yaml").read_text()
-    bad.write_text(src.replace("depth_m: 30", "depth_m: -30"))
+    bad.write_text(src.replace("depth_m: 125", "depth_m: -125"))
     (tmp_path / "terrain").symlink_to(REPO / "config" / "scenarios" / "terrain")
     res = run(BIN / name, "--scenario", bad, "--url", "memq://")
     assert res.returncode == 2, res.stderr
