@@ -32,7 +32,8 @@ lcm_bin() {
 }
 
 usage() {
-  sed -n '2,22p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
+  echo "usage: tools/sil.sh run|demo|replay|spy ..."
+  sed -n '3,22p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
 }
 die() {
   echo "sil.sh: $*" >&2
