@@ -2,11 +2,13 @@
 # tools/sil.sh: start, log, stop and score auvsil runs.
 #
 #   tools/sil.sh run SCENARIO [--no-cas] [--speed S] [--realtime] [--faults LOG]
-#                             [--out DIR] [--host] [--max-time-s S] [--no-plots]
-#       Starts lcm-logger and every process (clock master, plant, sonar, gnc, cas)
+#                             [--out DIR] [--host] [--max-time-s S] [--no-plots] [--lcm-logger]
+#       Starts the logger and every process (clock master, plant, sonar, gnc, cas)
 #       on a fresh bus (udpm://239.255.76.N:PORT?ttl=0), waits for the end of the
 #       mission (or max_time_s), stops everything, and writes DIR/run.lcmlog,
 #       DIR/metrics.json, DIR/report.html and plots, DIR/logs/<process>.log.
+#       The logger is auvsil_logger (lcm-logger's format, as a lockstep participant, so
+#       nothing is dropped); --lcm-logger uses the stock lcm-logger instead.
 #       --host runs every node in one process on memq:// (auvsil_host) instead.
 #       Exit 0 when the run finished (whatever it scored), non-zero when it could not run.
 #   tools/sil.sh demo
@@ -47,7 +49,7 @@ ensure_built() {
       exit 1
     }
   fi
-  for b in auvsil_clock auvsil_plant auvsil_sonar auvsil_gnc auvsil_cas; do
+  for b in auvsil_clock auvsil_logger auvsil_plant auvsil_sonar auvsil_gnc auvsil_cas; do
     [[ -x $BIN/$b ]] || { echo "sil.sh: $BIN/$b is missing (build failed?)" >&2; exit 1; }
   done
 }
@@ -96,7 +98,9 @@ stop_all() {
   for pid in "${PIDS[@]}" $CLOCK_PID; do kill -KILL "$pid" 2>/dev/null; done
   wait "${PIDS[@]}" $CLOCK_PID 2>/dev/null
   if [[ -n $LOGGER_PID ]]; then
-    sleep 0.3 # let the last messages reach the logger
+    # auvsil_logger exits by itself on the STOP tick; lcm-logger needs SIGINT.
+    local deadline=$((SECONDS + 3))
+    while kill -0 "$LOGGER_PID" 2>/dev/null && ((SECONDS < deadline)); do sleep 0.05; done
     kill -INT "$LOGGER_PID" 2>/dev/null
     wait "$LOGGER_PID" 2>/dev/null
     LOGGER_PID=""
@@ -112,6 +116,7 @@ on_signal() {
 
 cmd_run() {
   local scenario="" out="" speed="0" realtime=0 no_cas=0 faults="" host=0 max_time="" plots=1
+  local stock_logger=0
   while [[ $# -gt 0 ]]; do
     case "$1" in
       --no-cas) no_cas=1; shift ;;
@@ -122,6 +127,7 @@ cmd_run() {
       --host) host=1; shift ;;
       --max-time-s) max_time=${2:-}; [[ $max_time =~ ^[0-9]+([.][0-9]+)?$ ]] || die "--max-time-s needs a number"; shift 2 ;;
       --no-plots) plots=0; shift ;;
+      --lcm-logger) stock_logger=1; shift ;;
       -h|--help) usage; exit 0 ;;
       -*) usage >&2; die "run: unknown option '$1'" ;;
       *) [[ -z $scenario ]] || die "run: one scenario only ('$1')"; scenario=$1; shift ;;
@@ -159,14 +165,23 @@ cmd_run() {
     local url
     url=$(new_url)
     echo "$url" >"$out/bus.url"
-    "$(lcm_bin lcm-logger)" --lcm-url="$url" -f -q "$out/run.lcmlog" >"$out/logs/lcm-logger.log" 2>&1 &
-    LOGGER_PID=$!
-    sleep 0.3
-    kill -0 "$LOGGER_PID" 2>/dev/null || { cat "$out/logs/lcm-logger.log" >&2; die "lcm-logger did not start"; }
     local nodes=(plant sonar gnc)
     [[ $no_cas -eq 0 ]] && nodes+=(cas)
     local participants
     participants=$(IFS=,; echo "${nodes[*]}")
+    if [[ $stock_logger -eq 1 ]]; then
+      # Stock lcm-logger: not a lockstep participant, and liblcm drops its messages
+      # once it falls 30 behind (likely at full speed on a busy machine).
+      "$(lcm_bin lcm-logger)" --lcm-url="$url&recv_buf_size=4194304" -f -q "$out/run.lcmlog" \
+        >"$out/logs/lcm-logger.log" 2>&1 &
+    else
+      # auvsil_logger writes the same format as a lockstep participant: complete logs.
+      "$BIN/auvsil_logger" --url "$url" --log "$out/run.lcmlog" >"$out/logs/logger.log" 2>&1 &
+      participants+=",logger"
+    fi
+    LOGGER_PID=$!
+    sleep 0.2
+    kill -0 "$LOGGER_PID" 2>/dev/null || { cat "$out"/logs/*logger.log >&2; die "the logger did not start"; }
     for n in "${nodes[@]}"; do
       local args=(--url "$url" --scenario "$scenario")
       [[ $n == gnc && $no_cas -eq 1 ]] && args+=(--no-cas)

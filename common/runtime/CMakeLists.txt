@@ -22,3 +22,7 @@ target_link_libraries(bench_lockstep_memq PRIVATE auvsil_testnode_lib)
 # Fault-log replayer (tools/sil.sh run --faults LOG).
 add_executable(auvsil_faults src/faults_main.cpp)
 target_link_libraries(auvsil_faults PRIVATE auvsil_runtime)
+
+# The run logger (a lockstep participant; lcm-logger format).
+add_executable(auvsil_logger src/logger_main.cpp)
+target_link_libraries(auvsil_logger PRIVATE auvsil_runtime)

@@ -1,5 +1,6 @@
 """tools/sil.sh end to end: argument checks, a short run through the real processes with
-the log written by lcm-logger and read back, and a clean stop on SIGINT."""
+the log written in lcm-logger's format and read back with lcm.EventLog, nothing lost,
+the same bytes from run to run, and a clean stop on SIGINT."""
 
 from __future__ import annotations
 
@@ -87,6 +88,31 @@ def test_run_logs_scores_and_stops(tmp_path):
     assert metrics["scenario"] == "smoke_flat"
     assert json.loads((out / "clock.json").read_text())["status"] == "ended"
     assert auvsil_processes(str(out)) == []
+
+
+def payloads(log) -> dict[str, list[bytes]]:
+    out: dict[str, list[bytes]] = {}
+    for ev in lcm.EventLog(str(log), "r"):
+        if ev.channel != "LCM_SELF_TEST":
+            out.setdefault(ev.channel, []).append(ev.data)
+    return out
+
+
+def test_two_runs_give_the_same_bytes(tmp_path):
+    for name in ("a", "b"):
+        res = sil("run", SMOKE, "--out", tmp_path / name, "--no-plots")
+        assert res.returncode == 0, res.stderr
+    a, b = payloads(tmp_path / "a" / "run.lcmlog"), payloads(tmp_path / "b" / "run.lcmlog")
+    assert sorted(a) == sorted(b)
+    for ch in a:
+        assert a[ch] == b[ch], f"{ch} differs between two runs of the same scenario"
+
+
+def test_stock_lcm_logger_still_works(tmp_path):
+    res = sil("run", SMOKE, "--out", tmp_path / "run", "--no-plots", "--lcm-logger")
+    assert res.returncode == 0, res.stderr
+    channels = {ev.channel for ev in lcm.EventLog(str(tmp_path / "run" / "run.lcmlog"), "r")}
+    assert {"STATE_TRUTH", "SONAR_RANGES", "SIM_CLOCK"} <= channels
 
 
 def test_sigint_stops_everything_and_keeps_the_log(tmp_path):

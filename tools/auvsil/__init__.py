@@ -17,13 +17,21 @@ if _generated.is_dir():
 __version__ = "0.1.0"
 
 
-def __getattr__(name: str):
-    """``from auvsil import vehicle_state_t`` gives the generated class, not its module."""
-    if name.endswith("_t"):
-        import importlib
+def _bind_generated_types() -> None:
+    """Make ``auvsil.X`` the generated class X, not its module.
 
+    Every generated module is imported once here, so that a later
+    ``import auvsil.X`` finds it in sys.modules and does not rebind the
+    package attribute to the module.
+    """
+    import importlib
+
+    if not _generated.is_dir():
+        return
+    for path in sorted(_generated.glob("*_t.py")):
+        name = path.stem
         module = importlib.import_module(f"{__name__}.{name}")
-        cls = getattr(module, name)
-        globals()[name] = cls
-        return cls
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+        globals()[name] = getattr(module, name)
+
+
+_bind_generated_types()
