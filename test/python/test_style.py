@@ -37,6 +37,8 @@ def test_python_passes_ruff():
 
 
 def test_nothing_reads_outside_the_repo():
-    hits = subprocess.run(["git", "grep", "-n", "-e", "../shared", "--", ":!*.md"], cwd=REPO,
+    # The product stands alone: nothing may reach into the steering folder beside the repo.
+    outside = "../" + "shared"
+    hits = subprocess.run(["git", "grep", "-n", "-e", outside, "--", ":!*.md"], cwd=REPO,
                           capture_output=True, text=True).stdout
     assert hits == "", hits
