@@ -66,6 +66,11 @@ foreach(component common plant sensors gnc cas)
     add_subdirectory(${component})
   endif()
 endforeach()
+# The single-process host links every node.
+if(TARGET auvsil_plant_node AND TARGET auvsil_sonar_node AND TARGET auvsil_gnc_node
+   AND TARGET auvsil_cas_node)
+  add_subdirectory(common/host)
+endif()
 if(AUVSIL_BUILD_TESTS AND EXISTS ${PROJECT_SOURCE_DIR}/test/CMakeLists.txt)
   add_subdirectory(test)
 endif()

@@ -17,5 +17,5 @@ cas:
   reflexive_climb_m: 30.0
   edge_distance_m: 20.0
 current: {north_mps: 0.0, east_mps: 0.0}
-max_time_s: 1200
+max_time_s: 1600
 seed: 1

@@ -108,6 +108,17 @@ def test_two_runs_give_the_same_bytes(tmp_path):
         assert a[ch] == b[ch], f"{ch} differs between two runs of the same scenario"
 
 
+def test_memq_host_gives_the_same_bytes_as_processes(tmp_path):
+    for name, extra in (("procs", []), ("host", ["--host"])):
+        res = sil("run", SMOKE, "--out", tmp_path / name, "--no-plots", *extra)
+        assert res.returncode == 0, res.stderr
+    a = payloads(tmp_path / "procs" / "run.lcmlog")
+    b = payloads(tmp_path / "host" / "run.lcmlog")
+    assert sorted(a) == sorted(b)
+    for ch in a:
+        assert a[ch] == b[ch], f"{ch} differs between separate processes and the memq host"
+
+
 def test_stock_lcm_logger_still_works(tmp_path):
     res = sil("run", SMOKE, "--out", tmp_path / "run", "--no-plots", "--lcm-logger")
     assert res.returncode == 0, res.stderr

@@ -1,0 +1,36 @@
+# Collision avoidance system (thesis ch. 10): the pure library, its YAML loader, the node.
+add_library(auvsil_cas_lib STATIC
+  src/params.cpp
+  src/sonar.cpp
+  src/ice_detection.cpp
+  src/reflexive.cpp
+  src/edge_follower.cpp
+  src/waypoint_check.cpp
+  src/cas.cpp)
+target_include_directories(auvsil_cas_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(auvsil_cas_lib PUBLIC auvsil_math Eigen3::Eigen)
+
+add_library(auvsil_cas_config STATIC src/params_yaml.cpp)
+target_include_directories(auvsil_cas_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(auvsil_cas_config PUBLIC auvsil_cas_lib yaml-cpp)
+
+# The node needs the runtime (being written by the coordinator): build it once it exists.
+if(TARGET auvsil_runtime)
+  add_library(auvsil_cas_node STATIC src/node/cas_node.cpp)
+  target_include_directories(auvsil_cas_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(auvsil_cas_node PUBLIC auvsil_cas_config auvsil_runtime auvsil_config
+                                               auvsil_lcmtypes)
+  add_executable(auvsil_cas src/node/main.cpp)
+  target_link_libraries(auvsil_cas PRIVATE auvsil_cas_node)
+endif()
+
+add_executable(bench_cas bench/bench_cas.cpp)
+target_link_libraries(bench_cas PRIVATE auvsil_cas_lib)
+
+# In-process closed loop for tuning (needs the other components' libraries).
+if(TARGET auvsil_plant_lib AND TARGET auvsil_gnc_closed_loop AND TARGET auvsil_sonar_lib
+   AND TARGET auvsil_world_scenario)
+  add_executable(auvsil_cas_sim sim/cas_sim.cpp)
+  target_link_libraries(auvsil_cas_sim PRIVATE auvsil_cas_config auvsil_gnc_closed_loop
+                        auvsil_sonar_lib auvsil_world_scenario auvsil_plant_lib auvsil_config)
+endif()

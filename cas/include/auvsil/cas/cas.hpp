@@ -1,0 +1,124 @@
+// The collision avoidance system (thesis ch. 10): mode logic of table 10.5 over the
+// reflexive avoidance, depth limit, edge follower and ice detection modules.
+//
+// Modes and what goes to the autopilot:
+//   transit      LOS yaw, VERTICAL_ALTITUDE (gnc's bottom follower), min_depth from 10.3
+//                (gnc's depth controller takes the pitch at the depth limit), roll priority.
+//   depth_limit  the depth controller holds the vehicle at min depth (table 10.5 line 3):
+//                LOS yaw, VERTICAL_DEPTH at min depth, roll priority.
+//   reflexive    manoeuvre of table 10.4: ramped yaw, VERTICAL_PITCH climb (VERTICAL_DEPTH
+//                while rejoining), pitch/yaw priority.
+//   edge_follow  law 10.3.1 yaw, VERTICAL_DEPTH at min depth throughout, roll priority
+//                (pitch/yaw priority while something is inside the critical distance).
+//   disabled     cas.enabled false: guidance passed through, min depth 0, roll priority.
+//   safe_hold    sonar missing, stale or invalid (see below).
+//
+// In transit a bottom follower asking to dive steeper than transit_max_dive (full-pitch dives
+// towards the altitude when the altimeter has no return) is passed as VERTICAL_PITCH clamped
+// to that dive (hysteresis 2 deg); climbing requests always go as VERTICAL_ALTITUDE, so gnc's
+// min-depth guard stays in force.
+//
+// Transitions (table 10.5, in priority order), each with hysteresis or a dwell time so that
+// the logic never chatters (thesis ch. 12):
+//   1. a trigger (10.2.1-10.2.3) in transit, depth_limit, or a reflexive manoeuvre's phases
+//      3-4 after the hold-off: reflexive when there is room to climb (depth > min depth +
+//      min_climb_room), otherwise edge_follow ("altitude control impossible by lack of
+//      depth"); in edge_follow a breach with room to climb starts a reflexive manoeuvre.
+//   2. depth_limit and an obstacle ahead (lower-FLS bottom echo shallower than depth +
+//      leg altitude) for edge_trigger_dwell_s: edge_follow.
+//   3. depth <= min depth + enter band and the bottom follower asks to climb: depth_limit;
+//      leaves when the bottom follower asks to dive or depth > min depth + exit band, held
+//      for depth_limit_dwell_s.
+//   4. otherwise transit.
+//   Edge following ends back on the waypoint line past the obstacle (and after
+//   edge_min_duration_s); the ice depth is then reset (10.4).
+//
+// Safe reaction to missing/stale/invalid sonar: after sonar_loss_grace_s without a usable
+// frame the CAS enters safe_hold: it holds the heading it had (no turn into unseen terrain),
+// selects pitch/yaw priority, and
+//   - under ice (ice detected at any time in this run) holds its current depth, never
+//     shallower than the depth limit: climbing blind under ice is not safe;
+//   - in open water (no ice ever detected) climbs to the depth limit (surface + minimum
+//     distance), away from the bottom, which is the likely obstacle (configurable:
+//     safe_hold_climb_without_ice).
+// A reflexive manoeuvre in phases 1-2 runs on (it needs no sonar; its climb is bounded by the
+// depth limit). It leaves safe_hold after sonar_recover_dwell_s of usable frames.
+// Invalid state or guidance (non-finite fields): the last good one is used; with none yet
+// the CAS is in safe_hold holding depth.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "auvsil/cas/edge_follower.hpp"
+#include "auvsil/cas/ice_detection.hpp"
+#include "auvsil/cas/params.hpp"
+#include "auvsil/cas/reflexive.hpp"
+#include "auvsil/cas/sonar.hpp"
+#include "auvsil/cas/types.hpp"
+#include "auvsil/cas/waypoint_check.hpp"
+
+namespace auvsil::cas {
+
+struct CasOutput {
+  AutopilotRef ref;
+  CasStatus status;
+};
+
+bool is_finite(const VehicleState& s);
+bool is_finite(const GuidanceInput& g);
+
+class CollisionAvoidance {
+ public:
+  explicit CollisionAvoidance(CasParams params);
+  // One CAS step at time now_us with the latest inputs (sonar nullopt when none arrived yet).
+  // sonar_pose: the navigation state at the sonar frame's time (the sonar's geometry is that
+  // of the vehicle when it measured); nullptr or non-finite: `state` is used.
+  CasOutput step(int64_t now_us, const VehicleState& state, const GuidanceInput& guidance,
+                 const std::optional<SonarFrame>& sonar, const VehicleState* sonar_pose = nullptr);
+
+  Mode mode() const { return mode_; }
+  const CasParams& params() const { return p_; }
+  const IceDetector& ice() const { return ice_; }
+  const ReflexiveManoeuvre& reflexive() const { return reflexive_; }
+  const EdgeFollower& edge() const { return edge_; }
+  double yaw_unwrapped_rad() const { return yaw_unwrapped_; }
+
+ private:
+  void enter(Mode m, double t_s, std::string reason);
+  double speed(const VehicleState& s) const;
+  void start_reflexive(const VehicleState& s, const GuidanceInput& g, const SonarMeasurements& m,
+                       Trigger trig, double t_s, const std::string& why);
+  void start_edge(const VehicleState& s, const GuidanceInput& g, const SonarMeasurements& m,
+                  double t_s, const std::string& why);
+
+  CasParams p_;
+  Mode mode_ = Mode::kTransit;
+  std::string reason_ = "start";
+  double mode_start_s_ = 0.0;
+  IceDetector ice_;
+  ReflexiveManoeuvre reflexive_;
+  EdgeFollower edge_;
+  UnreachableWaypointCheck unreachable_;
+
+  std::optional<VehicleState> last_state_;
+  std::optional<GuidanceInput> last_guidance_;
+  bool have_yaw_ = false;
+  double yaw_unwrapped_ = 0.0;
+  double last_usable_s_ = -1e9;   // last time a usable frame was seen
+  double usable_since_s_ = -1.0;  // start of the current usable streak (-1: not usable)
+  double obstacle_since_s_ = -1.0;
+  double depth_exit_since_s_ = -1.0;
+  double hold_yaw_ = 0.0, hold_depth_ = 0.0;
+  Trigger last_trigger_ = Trigger::kNone;
+  int32_t reflexive_count_ = 0, edge_count_ = 0;
+  int32_t skipped_waypoint_ = -1;
+  double last_min_depth_ = 0.0;
+  bool first_step_ = true;
+  bool dive_limited_ = false;  // transit: the bottom follower's dive is being clamped
+  bool los_active_ = false;    // the previous output passed the LOS yaw through
+  double los_offset_ = 0.0;    // multiple of 2 pi added to the LOS yaw (continuity)
+  double last_yaw_out_ = 0.0;
+};
+
+}  // namespace auvsil::cas

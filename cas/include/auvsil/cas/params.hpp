@@ -1,0 +1,120 @@
+// Parameters of the collision avoidance system (thesis ch. 10, defaults table 11.1).
+// SI units and radians; the YAML loader (params_yaml.hpp) converts *_deg keys once.
+#pragma once
+
+#include <array>
+#include <stdexcept>
+#include <string>
+
+namespace auvsil::cas {
+
+// A bad parameter: the message names the key and the allowed range.
+struct ParamError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct CasParams {
+  bool enabled = true;
+
+  // ---- table 11.1 ----------------------------------------------------------
+  double critical_distance_m = 10.0;  // least allowed distance to any object (table 10.1, goal 1)
+  double min_surface_distance_m = 15.0;  // depth limit below detected ice or the surface (10.3)
+  double reflexive_backtrack_m = 30.0;   // x in table 10.4
+  double reflexive_climb_m = 30.0;       // y in table 10.4
+  double edge_distance_m = 20.0;         // d_ref in eq. 10.3.1
+
+  // ---- vehicle limits (thesis 3.3.2, 3.3.3) --------------------------------
+  double pitch_limit_rad = 1.0471975511965976;  // |theta| <= 60 deg (3.3.3)
+  double max_pitch_rate_radps = 0.096;          // steady pitch rate at full fins (3.3.3)
+  double max_yaw_rate_radps = 0.095;            // steady yaw rate at full rudder (3.3.2)
+  // Time from the worst case (full nose-down pitch rate) until full nose-up pitch rate is
+  // reached: fin rate limit plus pitch-rate build-up. Enlarges the pitch radius (10.2.1).
+  double pitch_rate_lag_s = 4.2;
+  double nominal_speed_mps = 2.05;  // used when the measured surge is below min_speed_mps
+  double min_speed_mps = 0.5;
+
+  // ---- reflexive avoidance (10.2) ------------------------------------------
+  // The predictive triggers (cases 1, 2) fire at critical_distance + this: the manoeuvre's
+  // 180 deg turn still runs on towards the obstacle for about a turn radius.
+  double trigger_margin_m = 5.0;
+  double max_pitch_tolerance_rad = 0.0523598775598299;  // "at maximum pitch" within 3 deg (10.2.2)
+  double reflexive_pitch_rad = 0.7853981633974483;      // climb pitch of the manoeuvre (45 deg)
+  double climb_pitch_gain_radpm = 0.08;                 // pitch per metre of depth error
+  double climb_tolerance_m = 2.0;                       // climb counted done within this
+  double turn_tolerance_rad = 0.17453292519943295;      // 180 deg turn done within 10 deg
+  double turn_rate_radps = 0.0907571;                   // yaw reference ramp rate in turns
+  double max_turn_lead_rad = 0.7853981633974483;        // ramp never leads the vehicle by more
+  int max_extra_loops = 2;                              // extra 360 deg loops for climb (11.1)
+  double rejoin_cross_track_m = 5.0;                    // rejoin done within this |xte|
+  double rejoin_heading_tolerance_rad = 0.3490658503988659;  // and this heading error (20 deg)
+  double rejoin_max_dive_rad = 1.0471975511965976;  // hand back when BF dives less (60 deg: off)
+  double rejoin_timeout_s = 120.0;                  // rejoin gives up and hands back
+  double retrigger_holdoff_s = 5.0;                 // no re-trigger within this of a phase start
+  double min_climb_room_m = 3.0;  // less room above the vehicle than this: edge follower instead
+  double gradient_min_baseline_m = 2.0;
+  // A face steeper than the remaining pitch authority whose top is out of view is assumed to
+  // go on this far above the highest echo (10.2.1: "bottom gradient constant").
+  double gradient_extrapolation_m = 30.0;
+  double face_gap_m = 5.0;  // adjacent FLS echoes farther apart belong to different objects  // FLS
+                            // point pairs closer than this give no gradient
+
+  // Transit dive limiter: a bottom follower asking to dive steeper than this (e.g. with no
+  // altimeter return it regulates towards the altitude at full pitch) is passed as a
+  // VERTICAL_PITCH reference clamped here; released 2 deg above. >= pitch limit: off.
+  double transit_max_dive_rad = 0.3490658503988659;  // 20 deg
+
+  // ---- depth limit (10.3) ---------------------------------------------------
+  double depth_limit_enter_band_m = 2.0;  // within this of min depth and climbing: depth limited
+  double depth_limit_exit_band_m = 6.0;   // deeper than min depth + this: not depth limited
+  double depth_limit_exit_pitch_rad =
+      -0.03490658503988659;          // bottom follower asks to dive (-2 deg)
+  double depth_limit_dwell_s = 3.0;  // exit condition must hold this long
+
+  // ---- edge follower (10.3) -------------------------------------------------
+  double edge_trigger_dwell_s = 1.0;         // obstacle ahead this long at the depth limit
+  double edge_side_equal_tolerance_m = 0.5;  // side-scan ranges this close count as equal
+  double edge_max_heading_offset_rad = 1.5707963267948966;  // |psi_des - psi| <= 90 deg
+  double edge_min_duration_s = 20.0;
+  double edge_max_turns = 100.0;  // orbit guard: net turns after which EF hands back (100: off)
+  double edge_start_heading_rad =
+      1.0471975511965976;  // EF from a reflexive rejoin only within 60 deg of the leg
+  double edge_leave_cross_track_m = 5.0;  // must have left the line by this before it can end
+  double edge_end_cross_track_m = 2.0;    // back within this of the line (or across it): end
+  double edge_derivative_filter_s = 2.0;  // time constant of the d(d)/dt filter
+  double edge_ahead_margin_m = 0.0;  // FLS bottom hit shallower than depth + altitude_ref - this
+  bool ice_reset_after_edge_follow = true;  // thesis 10.4
+
+  // Yaw model for the pole placement of the edge follower (same structure as the bottom
+  // follower, eqs. 7.1.2-7.1.7 with yaw in place of pitch): closed heading loop of gnc's
+  // autopilot. Should match gnc's heading autopilot and the vehicle file.
+  double yaw_inertia_kgm2 = 3890.0;        // I_z - N_rdot
+  double yaw_damping_nms = 3894.0;         // N_r |u0| (linear yaw damping at u0)
+  double heading_kp_nm_per_rad = 4000.0;   // autopilot proportional gain K_p
+  double heading_kd_nms_per_rad = 2911.0;  // autopilot derivative gain K_d
+  double edge_time_constant_ratio = 8.0;   // outer loop this much slower than the inner (7.1)
+
+  // ---- ice detection (10.4) -------------------------------------------------
+  double ice_max_overhang_rad = 1.2217304763960306;  // overhangs under 70 deg are ice
+  double ice_max_roll_rad = 0.017453292519943295;    // scans rolled more are not used (1 deg)
+
+  // ---- sonar validation -----------------------------------------------------
+  double sonar_max_age_s = 0.35;              // older sonar data is stale
+  double sonar_min_valid_fls_fraction = 0.5;  // fewer valid FLS beams: sonar unusable
+  double sonar_loss_grace_s = 0.5;            // unusable this long: safe hold
+  double sonar_recover_dwell_s = 1.0;         // usable again this long: leave safe hold
+  bool safe_hold_climb_without_ice = true;    // open water: climb to min depth when blind
+  double max_valid_range_m = 1000.0;          // ranges above this are rejected as garbage
+  // Sonar mount points in the body frame [m] (must match config/sensors/sonar.yaml).
+  std::array<double, 3> fls_mount_body_m{2.2, 0.0, 0.1};
+
+  // ---- waypoint inside an obstacle (ch. 13) ---------------------------------
+  double unreachable_winding_turns = 1.0;  // edge following round the waypoint this many turns
+
+  // Pitch radius of eq. 10.2.1: the turn radius at full pitch rate, u/q_max, plus the
+  // distance run while the pitch rate builds up from the worst case, u * lag (10.2.1).
+  double pitch_radius_m(double speed_mps) const;
+  // Throws ParamError naming the first bad key and its allowed range.
+  void validate() const;
+};
+
+}  // namespace auvsil::cas

@@ -1,0 +1,155 @@
+#include "auvsil/cas/edge_follower.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace auvsil::cas {
+
+EdgeGains edge_gains(const CasParams& p, double u0) {
+  const double J = p.yaw_inertia_kgm2;
+  const double a = (p.yaw_damping_nms + p.heading_kd_nms_per_rad) / J;  // inner-loop damping
+  const double k = p.heading_kp_nm_per_rad / J;                         // inner-loop stiffness
+  const double wo = std::sqrt(k) / p.edge_time_constant_ratio;          // outer poles (7.1)
+  const double c3 = a - 2.0 * wo;                                       // third pole
+  if (!(c3 > 0.0) || !(u0 > 0.0)) {
+    std::ostringstream os;
+    os << "cas yaw model gives no stable edge-follower placement (a = " << a
+       << " 1/s must exceed 2 w_o = " << 2 * wo << " 1/s): raise heading_kd_nms_per_rad or "
+       << "edge_time_constant_ratio";
+    throw ParamError(os.str());
+  }
+  EdgeGains g;
+  // (s + w_o)^2 (s + c3) = s^3 + a s^2 + k (1 + L_d) s + k u0 L_p
+  g.lp_rad_per_m = wo * wo * c3 / (k * u0);
+  g.ld = (wo * wo + 2.0 * wo * c3) / k - 1.0;
+  g.poles_real = {-wo, -wo, -c3};
+  return g;
+}
+
+std::array<std::array<double, 3>, 3> edge_closed_loop(const CasParams& p, const EdgeGains& g,
+                                                      double u0) {
+  const double J = p.yaw_inertia_kgm2;
+  const double a = (p.yaw_damping_nms + p.heading_kd_nms_per_rad) / J;
+  const double k = p.heading_kp_nm_per_rad / J;
+  return {{{0.0, u0, 0.0}, {0.0, 0.0, 1.0}, {-k * g.lp_rad_per_m, -k * (1.0 + g.ld), -a}}};
+}
+
+double nearest_obstacle_ahead_m(const SonarMeasurements& m, const VehicleState& s,
+                                const std::array<bool, kFlsBeams>& ice, double altitude_ref_m,
+                                double margin_m, bool lower_only, double ignore_above_depth_m) {
+  double best = -1.0;
+  if (!m.usable) return best;
+  const bool vertical = m.fls_configuration == FlsConfiguration::kVertical;
+  for (int i = 0; i < kFlsBeams; ++i) {
+    const FlsPoint& pt = m.fls[i];
+    if (!pt.echo || ice[i] || pt.forward_m <= 0.0) continue;
+    if (vertical && lower_only && pt.elevation_rad > 0.0) continue;  // lower FLS part only
+    // Only bottom echoes above the desired altitude are obstacles (figure 10.2).
+    if (vertical && !(pt.depth_m < s.depth_m + altitude_ref_m - margin_m)) continue;
+    if (pt.depth_m <= ignore_above_depth_m) continue;
+    if (best < 0.0 || pt.forward_m < best) best = pt.forward_m;
+  }
+  return best;
+}
+
+EdgeMeasurement edge_measure(const SonarMeasurements& m, const VehicleState& s,
+                             const std::array<bool, kFlsBeams>& ice, Side side,
+                             double altitude_ref_m, const CasParams& p) {
+  EdgeMeasurement e;
+  // side is the manoeuvre direction (the vehicle passes the obstacle on that side), so the
+  // obstacle is on the other side.
+  const Range& r = side == Side::kPort ? m.sss_starboard : m.sss_port;
+  if (!m.fresh || !r.valid) return e;
+  e.side_valid = true;
+  // The side-scan returns the shortest range over its 10..80 deg sector: the perpendicular
+  // distance to a planar edge abeam or below (the role of eq. 7.1.1's cos).
+  e.side_range_m = r.range_m;
+  e.distance_m = r.range_m;
+  const double ahead =
+      nearest_obstacle_ahead_m(m, s, ice, altitude_ref_m, p.edge_ahead_margin_m, true);
+  if (ahead > 0.0) {
+    // Figure 10.2: the edge runs from the side-scan point abeam to the echo ahead.
+    e.ff_valid = true;
+    e.ahead_forward_m = ahead;
+    e.ff_angle_rad = std::atan2(e.side_range_m, ahead);
+  }
+  return e;
+}
+
+double edge_law(double yaw, Side side, double d, double d_rate, double ff_away, double u0,
+                const EdgeGains& g, const CasParams& p) {
+  const double sigma = side_sign(side);  // manoeuvre direction: +1 starboard
+  const double alpha_fb = std::asin(std::clamp(d_rate / u0, -1.0, 1.0));  // eq. 7.1.6 analogue
+  const double fb = -g.lp_rad_per_m * (d - p.edge_distance_m) - g.ld * alpha_fb;  // eq. 10.3.1
+  // Feedforward: the measured edge angle (figure 10.2) or, without one, the angle from the
+  // distance rate, so that the closed loop is the designed one in both cases.
+  const double ff = std::isfinite(ff_away) ? ff_away : -alpha_fb;
+  const double away =
+      std::clamp(fb + ff, -p.edge_max_heading_offset_rad, p.edge_max_heading_offset_rad);
+  return yaw + sigma * away;  // + psi (eq. 10.3.1); away from the obstacle = towards side
+}
+
+void EdgeFollower::start(Side side, const GuidanceInput& g, double t_s, const CasParams& p,
+                         double u0) {
+  side_ = side == Side::kPort ? Side::kPort : Side::kStarboard;
+  u0_ = u0;
+  gains_ = edge_gains(p, u0);
+  active_ = true;
+  finished_ = false;
+  start_s_ = last_t_s_ = t_s;
+  start_along_m_ = g.along_track_m;
+  leg_index_ = g.waypoint_index;
+  left_line_ = false;
+  orbiting_ = false;
+  have_yaw_ = false;
+  turned_rad_ = 0.0;
+  have_prev_ = false;
+  d_rate_ = 0.0;
+  last_ = {};
+}
+
+double EdgeFollower::step(const SonarMeasurements& m, const VehicleState& s, double yaw,
+                          const GuidanceInput& g, const std::array<bool, kFlsBeams>& ice,
+                          double t_s, const CasParams& p) {
+  const double dt = std::clamp(t_s - last_t_s_, 0.0, 1.0);
+  last_t_s_ = t_s;
+  last_ = edge_measure(m, s, ice, side_, g.altitude_ref_m, p);
+  const double sigma = side_sign(side_);
+  double psi = yaw;
+  if (last_.side_valid) {
+    const double d = last_.distance_m;
+    if (have_prev_ && dt > 0.0) {
+      double raw = (d - prev_d_) / dt;
+      // A jump no vehicle can make is a change of target (corner, lost edge): no rate.
+      if (std::abs(raw) > 3.0 * u0_) raw = 0.0;
+      const double tf = p.edge_derivative_filter_s;
+      d_rate_ += (raw - d_rate_) * dt / (tf + dt);
+    }
+    prev_d_ = d;
+    have_prev_ = true;
+    const double ff = last_.ff_valid ? last_.ff_angle_rad : std::nan("");
+    psi = edge_law(yaw, side_, d, d_rate_, ff, u0_, gains_, p);
+  } else {
+    have_prev_ = false;  // no side measurement: keep the heading
+  }
+  // End: back on the waypoint line past the obstacle (10.3): nothing ahead any more; or a new leg.
+  const double xte_side = sigma * g.cross_track_m;  // > 0 on the manoeuvre's side of the line
+  if (xte_side > p.edge_leave_cross_track_m) left_line_ = true;
+  const bool clear_ahead =
+      nearest_obstacle_ahead_m(m, s, ice, g.altitude_ref_m, p.edge_ahead_margin_m, false) < 0.0;
+  const bool back = left_line_ && xte_side <= p.edge_end_cross_track_m &&
+                    g.along_track_m > start_along_m_ && clear_ahead;
+  // Net heading change: a full turn means it orbits a peak (the "edge" below the vehicle)
+  // instead of going round the obstacle towards the line: hand back to the navigation.
+  if (have_yaw_) turned_rad_ += yaw - last_yaw_;
+  last_yaw_ = yaw;
+  have_yaw_ = true;
+  if (std::abs(turned_rad_) >= p.edge_max_turns * 2.0 * 3.14159265358979323846) orbiting_ = true;
+  if ((back && t_s - start_s_ >= p.edge_min_duration_s) || g.waypoint_index != leg_index_ ||
+      g.mission_complete || orbiting_)
+    finished_ = true;
+  return psi;
+}
+
+}  // namespace auvsil::cas

@@ -1,0 +1,86 @@
+# Collision avoidance system (thesis ch. 10). SI units; degrees only where the key says _deg.
+# A scenario's `cas:` block overrides keys here (the scenario loader accepts table 11.1's keys).
+# Every key, its meaning and range: docs/cas.md.
+
+enabled: true
+
+# ---- table 11.1 -------------------------------------------------------------------------
+critical_distance_m: 10.0      # least distance to any object (table 10.1 goal 1)
+min_surface_distance_m: 15.0   # depth limit below detected ice or the surface (10.3)
+reflexive_backtrack_m: 30.0    # go back x m (table 10.4)
+reflexive_climb_m: 30.0        # while climbing y m (table 10.4)
+edge_distance_m: 20.0          # d_ref of law 10.3.1
+
+# ---- vehicle limits (thesis 3.3) --------------------------------------------------------
+pitch_limit_deg: 60.0          # operating pitch limit (3.3.3)
+max_pitch_rate_degps: 5.5      # steady pitch rate at full fins, 0.096 rad/s (3.3.3)
+max_yaw_rate_degps: 5.44       # steady yaw rate at full rudder, 0.095 rad/s (3.3.2)
+# Time from full nose-down pitch rate (worst case) to full nose-up pitch rate: fin rate limit
+# plus pitch-rate build-up. Pitch radius of eq. 10.2.1: r = u/q_max + u*lag = 30 m at 2.05 m/s.
+pitch_rate_lag_s: 4.2
+nominal_speed_mps: 2.05        # used when the measured surge is below min_speed_mps
+min_speed_mps: 0.5
+
+# ---- reflexive avoidance (10.2) ---------------------------------------------------------
+trigger_margin_m: 5.0          # cases 1-2 fire at critical + this (the turn runs on ~ a turn radius)
+transit_max_dive_deg: 20.0     # transit: clamp steeper bottom-follower dives (VERTICAL_PITCH); 60 = off
+max_pitch_tolerance_deg: 3.0   # "at maximum pitch" (case 2) within this of the limit
+reflexive_pitch_deg: 45.0      # climb pitch of the manoeuvre
+climb_pitch_gain_radpm: 0.08   # pitch reference per metre of remaining climb
+climb_tolerance_m: 2.0
+turn_tolerance_deg: 10.0       # a 180 deg turn is done within this
+turn_rate_degps: 5.2           # ramp of the yaw reference in the turns
+max_turn_lead_deg: 45.0        # the ramp never leads the vehicle's heading by more
+max_extra_loops: 2             # extra 360 deg loops when the climb lags the backtrack (11.1)
+rejoin_cross_track_m: 5.0
+rejoin_heading_tolerance_deg: 20.0
+rejoin_max_dive_deg: 60.0     # rejoin hands back only when the BF dives less than this (or nothing ahead); 60 = off
+rejoin_timeout_s: 120.0
+retrigger_holdoff_s: 5.0       # re-trigger in phases 3-4 only this long after they start
+min_climb_room_m: 3.0          # less room to the depth limit: edge follower, not reflexive
+gradient_min_baseline_m: 2.0   # FLS point pairs for the bottom gradient at least this apart
+gradient_extrapolation_m: 30.0  # a face steeper than the pitch authority, top out of view, goes on this far
+face_gap_m: 5.0                # adjacent FLS echoes farther apart are different objects
+
+# ---- depth limit (10.3) -----------------------------------------------------------------
+depth_limit_enter_band_m: 2.0
+depth_limit_exit_band_m: 6.0
+depth_limit_exit_pitch_deg: -2.0
+depth_limit_dwell_s: 3.0
+
+# ---- edge follower (10.3) ---------------------------------------------------------------
+edge_trigger_dwell_s: 1.0
+edge_side_equal_tolerance_m: 0.5
+edge_max_heading_offset_deg: 90.0
+edge_min_duration_s: 20.0
+edge_max_turns: 100.0          # net turns in edge following after which it hands back (orbit guard; 100 = off: handing back made things worse)
+edge_start_heading_deg: 60.0   # edge following from a reflexive rejoin only heading within this of the leg
+edge_leave_cross_track_m: 5.0
+edge_end_cross_track_m: 2.0
+edge_derivative_filter_s: 2.0
+edge_ahead_margin_m: 0.0
+ice_reset_after_edge_follow: true
+# Yaw model for the pole placement (section 7.1 structure with yaw): J = I_z - N_rdot and
+# N_ur|u0| from config/vehicle/hugin1000.yaml (1727 + 2163; 1902 * 2.0474); K_p, K_d the PD
+# equivalent of gnc's LQ heading loop (Q_psi = 400, R_N = 2.5e-5: K_p = sqrt(Q/R)).
+yaw_inertia_kgm2: 3890.0
+yaw_damping_nms: 3894.0
+heading_kp_nm_per_rad: 4000.0
+heading_kd_nms_per_rad: 2911.0
+edge_time_constant_ratio: 8.0  # outer loop 8x slower than the heading loop (7.1)
+
+# ---- ice detection (10.4) ---------------------------------------------------------------
+ice_max_overhang_deg: 70.0
+ice_max_roll_deg: 1.0          # FLS scans taken at more roll are not used for the ice depth (15 deg beam width)
+
+# ---- sonar validation and safe hold ------------------------------------------------------
+sonar_max_age_s: 0.35
+sonar_min_valid_fls_fraction: 0.5
+sonar_loss_grace_s: 0.5
+sonar_recover_dwell_s: 1.0
+safe_hold_climb_without_ice: true
+max_valid_range_m: 1000.0
+fls_mount_body_m: [2.2, 0.0, 0.1]   # FLS mount (body frame); the node takes it from sensors/sonar.yaml when there
+
+# ---- waypoint inside an obstacle (ch. 13) ------------------------------------------------
+unreachable_winding_turns: 1.0

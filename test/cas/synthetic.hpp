@@ -1,0 +1,101 @@
+// Synthetic sonar for the CAS tests: ray-marches the sonars of table 4.1 through a solid
+// given as a predicate solid(north, east, depth), with the vehicle pose as the plant has it.
+#pragma once
+
+#include <cmath>
+#include <functional>
+#include <numbers>
+
+#include <Eigen/Core>
+
+#include "auvsil/cas/types.hpp"
+#include "auvsil/math/rotation.hpp"
+
+namespace auvsil::cas::test {
+
+inline constexpr double kDeg = std::numbers::pi / 180.0;
+
+using Solid = std::function<bool(double n, double e, double z)>;
+
+struct SyntheticSonar {
+  double max_range_m = 50.0;
+  double step_m = 0.01;
+  double quantum_m = 0.0;  // > 0: ranges rounded up to this (the emulator's 0.1 m iteration)
+  Eigen::Vector3d fls_mount{2.2, 0.0, 0.1};
+  Eigen::Vector3d sss_port_mount{0.0, -0.375, 0.0}, sss_stbd_mount{0.0, 0.375, 0.0};
+  Eigen::Vector3d valt_mount{0.5, 0.0, 0.375};
+
+  RawRange march(const Solid& solid, const VehicleState& s, const Eigen::Vector3d& mount_b,
+                 const Eigen::Vector3d& dir_b) const {
+    const Eigen::Matrix3d R = math::rotation_body_to_ned(s.roll_rad, s.pitch_rad, s.yaw_rad);
+    const Eigen::Vector3d p0 = Eigen::Vector3d(s.north_m, s.east_m, s.depth_m) + R * mount_b;
+    const Eigen::Vector3d d = R * dir_b.normalized();
+    for (double m = 0.0; m <= max_range_m; m += step_m) {
+      const Eigen::Vector3d p = p0 + m * d;
+      if (solid(p.x(), p.y(), p.z())) {
+        double r = m;
+        if (quantum_m > 0) r = std::ceil(m / quantum_m - 1e-9) * quantum_m;
+        return {std::min(r, max_range_m), static_cast<int8_t>(Hit::kBottom)};
+      }
+    }
+    return {max_range_m, static_cast<int8_t>(Hit::kNone)};
+  }
+
+  // Side-scan: shortest of 10 lines over 10..80 deg from nadir in the body y-z plane.
+  RawRange sss(const Solid& solid, const VehicleState& s, bool starboard) const {
+    RawRange best{max_range_m, static_cast<int8_t>(Hit::kNone)};
+    for (int i = 0; i < 10; ++i) {
+      const double a = (10.0 + 70.0 * i / 9.0) * kDeg;  // from nadir
+      const Eigen::Vector3d dir(0.0, (starboard ? 1.0 : -1.0) * std::sin(a), std::cos(a));
+      const RawRange r = march(solid, s, starboard ? sss_stbd_mount : sss_port_mount, dir);
+      if (r.hit != static_cast<int8_t>(Hit::kNone) && r.range_m < best.range_m) best = r;
+    }
+    return best;
+  }
+
+  SonarFrame frame(const Solid& solid, const VehicleState& s, int64_t utime_us,
+                   bool with_sss = true) const {
+    SonarFrame f;
+    f.utime_us = utime_us;
+    f.max_range_m = max_range_m;
+    f.fls_configuration = 0;
+    for (int i = 0; i < kFlsBeams; ++i) {
+      const double el = (-22.5 + 45.0 * i / 44.0) * kDeg;
+      f.fls_beam_angle_rad[i] = el;
+      f.fls[i] = march(solid, s, fls_mount, Eigen::Vector3d(std::cos(el), 0.0, -std::sin(el)));
+    }
+    f.vertical_altimeter = march(solid, s, valt_mount, Eigen::Vector3d(0, 0, 1));
+    f.forward_altimeter = march(solid, s, Eigen::Vector3d(1.5, 0, 0.3), Eigen::Vector3d(1, 0, 1));
+    if (with_sss) {
+      f.sss_port = sss(solid, s, false);
+      f.sss_starboard = sss(solid, s, true);
+    } else {
+      f.sss_port = f.sss_starboard = {max_range_m, static_cast<int8_t>(Hit::kNone)};
+    }
+    return f;
+  }
+};
+
+// An all-clear frame (every sonar at max range, nothing hit).
+inline SonarFrame open_water_frame(int64_t utime_us, double max_range_m = 50.0) {
+  SonarFrame f;
+  f.utime_us = utime_us;
+  f.max_range_m = max_range_m;
+  const RawRange none{max_range_m, static_cast<int8_t>(Hit::kNone)};
+  f.vertical_altimeter = f.forward_altimeter = f.sss_port = f.sss_starboard = none;
+  for (int i = 0; i < kFlsBeams; ++i) {
+    f.fls[i] = none;
+    f.fls_beam_angle_rad[i] = (-22.5 + 45.0 * i / 44.0) * kDeg;
+  }
+  return f;
+}
+
+inline VehicleState level_state(double depth_m, double yaw_rad = 0.0) {
+  VehicleState s;
+  s.depth_m = depth_m;
+  s.yaw_rad = yaw_rad;
+  s.u_mps = 2.05;
+  return s;
+}
+
+}  // namespace auvsil::cas::test
