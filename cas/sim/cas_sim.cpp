@@ -64,6 +64,7 @@ int main(int argc, char** argv) {
     cas::CasParams cp = cas::load_params(config_dir + "/cas/cas.yaml", scenario_path);
     const auto& fm = sonar_cfg.sonar.fls.position_body_m;
     cp.fls_mount_body_m = {fm.x(), fm.y(), fm.z()};
+    cp.fls_beam_across_rad = sonar_cfg.sonar.fls.beam_across_rad;
     if (no_cas) cp.enabled = false;
     cas::CollisionAvoidance ca(cp);
     const sensors::SonarModel sonar(sonar_cfg.sonar);

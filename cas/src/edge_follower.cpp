@@ -90,6 +90,39 @@ double edge_law(double yaw, Side side, double d, double d_rate, double ff_away, 
   return yaw + sigma * away;  // + psi (eq. 10.3.1); away from the obstacle = towards side
 }
 
+double edge_max_approach_rad(double d_perp_m, double u_mps, const CasParams& p) {
+  constexpr double kHalfPi = 1.5707963267948966;
+  const double room = d_perp_m - (p.critical_distance_m + p.trigger_margin_m);
+  if (!(room > 0.0)) return 0.0;
+  const double radius = u_mps / p.max_yaw_rate_radps;
+  const double lag_m = u_mps * p.edge_turn_lag_s;
+  const auto need = [&](double a) { return radius * (1.0 - std::cos(a)) + lag_m * std::sin(a); };
+  if (need(kHalfPi) <= room) return kHalfPi;
+  double lo = 0.0, hi = kHalfPi;  // need() grows monotonically on [0, pi/2]
+  for (int i = 0; i < 40; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (need(mid) <= room ? lo : hi) = mid;
+  }
+  return lo;
+}
+
+bool edge_approach(const EdgeMeasurement& e, double d_rate_mps, double u_mps, double& d_perp_m,
+                   double& angle_rad) {
+  if (!e.side_valid) return false;
+  const double d = e.side_range_m;
+  if (e.ff_valid && e.ahead_forward_m > 0.0) {
+    angle_rad = std::atan2(d, e.ahead_forward_m);
+    d_perp_m = d * e.ahead_forward_m / std::hypot(d, e.ahead_forward_m);
+    return true;
+  }
+  if (d_rate_mps < 0.0 && u_mps > 0.0) {
+    angle_rad = std::asin(std::clamp(-d_rate_mps / u_mps, 0.0, 1.0));
+    d_perp_m = d * std::cos(angle_rad);
+    return true;
+  }
+  return false;
+}
+
 void EdgeFollower::start(Side side, const GuidanceInput& g, double t_s, const CasParams& p,
                          double u0) {
   side_ = side == Side::kPort ? Side::kPort : Side::kStarboard;
@@ -106,6 +139,8 @@ void EdgeFollower::start(Side side, const GuidanceInput& g, double t_s, const Ca
   turned_rad_ = 0.0;
   have_prev_ = false;
   d_rate_ = 0.0;
+  guard_active_ = false;
+  legs_changed_ = 0;
   last_ = {};
 }
 
@@ -130,6 +165,15 @@ double EdgeFollower::step(const SonarMeasurements& m, const VehicleState& s, dou
     have_prev_ = true;
     const double ff = last_.ff_valid ? last_.ff_angle_rad : std::nan("");
     psi = edge_law(yaw, side_, d, d_rate_, ff, u0_, gains_, p);
+    double d_perp = 0.0, angle = 0.0;
+    guard_active_ = false;
+    if (p.edge_approach_guard && edge_approach(last_, d_rate_, u0_, d_perp, angle)) {
+      const double min_away = angle - edge_max_approach_rad(d_perp, u0_, p);
+      if (sigma * (psi - yaw) < min_away) {
+        psi = yaw + sigma * std::min(min_away, p.edge_max_heading_offset_rad);
+        guard_active_ = true;
+      }
+    }
   } else {
     have_prev_ = false;  // no side measurement: keep the heading
   }
@@ -146,8 +190,21 @@ double EdgeFollower::step(const SonarMeasurements& m, const VehicleState& s, dou
   last_yaw_ = yaw;
   have_yaw_ = true;
   if (std::abs(turned_rad_) >= p.edge_max_turns * 2.0 * 3.14159265358979323846) orbiting_ = true;
-  if ((back && t_s - start_s_ >= p.edge_min_duration_s) || g.waypoint_index != leg_index_ ||
-      g.mission_complete || orbiting_)
+  if (g.waypoint_index != leg_index_ && !g.mission_complete) {
+    // A new leg (the waypoint was reached or passed round the obstacle, or lies inside it,
+    // ch. 13): while the edge is still alongside, go on round it towards the new leg's line,
+    // ending on that line with nothing ahead; with nothing alongside, hand back now.
+    const Range& r = side_ == Side::kPort ? m.sss_starboard : m.sss_port;
+    if (r.echo && r.range_m < 2.0 * p.edge_distance_m) {
+      leg_index_ = g.waypoint_index;
+      start_along_m_ = g.along_track_m;
+      left_line_ = true;
+      ++legs_changed_;
+    } else {
+      finished_ = true;
+    }
+  }
+  if ((back && t_s - start_s_ >= p.edge_min_duration_s) || g.mission_complete || orbiting_)
     finished_ = true;
   return psi;
 }

@@ -34,7 +34,7 @@ int search(const SonarMeasurements& s, double max_overhang_rad, double* depth,
     const FlsPoint& lo = s.fls[k - 1];
     // A beam at max range (no echo) or invalid ends the search.
     if (classify_pair(up, lo, max_overhang_rad) != PairClass::kIce) break;  // bottom: stop
-    deepest = std::max({deepest, up.depth_m, lo.depth_m});  // lowest of the two points
+    deepest = std::max({deepest, up.ice_depth_m, lo.ice_depth_m});          // lowest of the two
     if (marks) (*marks)[k] = (*marks)[k - 1] = true;
     ++pairs;
   }

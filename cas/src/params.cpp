@@ -78,6 +78,7 @@ void CasParams::validate() const {
   check("heading_kp_nm_per_rad", heading_kp_nm_per_rad, 1e-6, 1e9);
   check("heading_kd_nms_per_rad", heading_kd_nms_per_rad, 0.0, 1e9);
   check("edge_time_constant_ratio", edge_time_constant_ratio, 1.0, 100.0);
+  check("edge_turn_lag_s", edge_turn_lag_s, 0.0, 60.0);
   check_deg("ice_max_roll_deg", ice_max_roll_rad, 0.0, 1.5707963267948966);
   check_deg("ice_max_overhang_deg", ice_max_overhang_rad, 0.0, pi / 2);
   check("sonar_max_age_s", sonar_max_age_s, 0.01, 60.0);
@@ -86,6 +87,7 @@ void CasParams::validate() const {
   check("sonar_recover_dwell_s", sonar_recover_dwell_s, 0.0, 60.0);
   check("max_valid_range_m", max_valid_range_m, 1.0, 1e5);
   for (double v : fls_mount_body_m) check("fls_mount_body_m", v, -20.0, 20.0);
+  check_deg("fls_beam_across_deg", fls_beam_across_rad, 0.0, pi / 2);
   check("unreachable_winding_turns", unreachable_winding_turns, 0.25, 100.0);
 }
 

@@ -97,6 +97,8 @@ const std::vector<Key>& keys() {
       CAS_D(edge_end_cross_track_m),
       CAS_D(edge_derivative_filter_s),
       CAS_D(edge_ahead_margin_m),
+      CAS_D(edge_turn_lag_s),
+      CAS_B(edge_approach_guard),
       CAS_B(ice_reset_after_edge_follow),
       CAS_D(yaw_inertia_kgm2),
       CAS_D(yaw_damping_nms),
@@ -118,6 +120,7 @@ const std::vector<Key>& keys() {
                "key 'fls_mount_body_m' must be a list of 3 numbers [x, y, z] in metres");
          for (int i = 0; i < 3; ++i) p.fls_mount_body_m[i] = num(n[i], "fls_mount_body_m");
        }},
+      CAS_DEG(fls_beam_across_deg, fls_beam_across_rad),
       CAS_D(unreachable_winding_turns),
   };
   return k;

@@ -76,6 +76,22 @@ SonarMeasurements preprocess_sonar(const std::optional<SonarFrame>& frame,
     pt.ned_rel_m = rbn * (mount + r.range_m * dir_b);  // eq. 4.3.3 for a point on the beam
     pt.forward_m = pt.ned_rel_m.dot(heading);
     pt.depth_m = state.depth_m + pt.ned_rel_m.z();
+    pt.ice_depth_m = pt.depth_m;
+    if (m.fls_configuration == FlsConfiguration::kVertical && p.fls_beam_across_rad > 0.0) {
+      // Upward NED component of the body direction (cos el cos az, cos el sin az, -sin el):
+      // A cos az + B sin az + const, largest at az = atan2(B, A) or at an edge of the beam.
+      const double h = 0.5 * p.fls_beam_across_rad;
+      const double a = -rbn(2, 0) * std::cos(ang), b = -rbn(2, 1) * std::cos(ang);
+      const double star = std::atan2(b, a);
+      double best_az = 0.0, best_up = -1e300;
+      for (double az : {-h, h, std::abs(star) <= h ? star : 0.0}) {
+        const double up = a * std::cos(az) + b * std::sin(az);
+        if (up > best_up) best_up = up, best_az = az;
+      }
+      const Eigen::Vector3d up_b(std::cos(ang) * std::cos(best_az),
+                                 std::cos(ang) * std::sin(best_az), -std::sin(ang));
+      pt.ice_depth_m = state.depth_m + (rbn * (mount + r.range_m * up_b)).z();
+    }
     ++m.valid_fls_beams;
   }
   m.usable = static_cast<double>(m.valid_fls_beams) >=

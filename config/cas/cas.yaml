@@ -58,6 +58,12 @@ edge_start_heading_deg: 60.0   # edge following from a reflexive rejoin only hea
 edge_leave_cross_track_m: 5.0
 edge_end_cross_track_m: 2.0
 edge_derivative_filter_s: 2.0
+# Approach guard (not in the thesis): law 10.3.1 is linear and slow; heading in at 40-55 deg
+# close to an edge it turned away too late (8 m from the wall of 11.4). From the edge line of
+# figure 10.2 the vehicle heads in no steeper than a full-rate turn (radius u / max yaw rate,
+# after this lag) can level off from before critical_distance_m + trigger_margin_m.
+edge_approach_guard: true
+edge_turn_lag_s: 2.0
 edge_ahead_margin_m: 0.0
 ice_reset_after_edge_follow: true
 # Yaw model for the pole placement (section 7.1 structure with yaw): J = I_z - N_rdot and
@@ -81,6 +87,7 @@ sonar_recover_dwell_s: 1.0
 safe_hold_climb_without_ice: true
 max_valid_range_m: 1000.0
 fls_mount_body_m: [2.2, 0.0, 0.1]   # FLS mount (body frame); the node takes it from sensors/sonar.yaml when there
+fls_beam_across_deg: 15.0          # FLS beam width across the fan; the node takes it from sensors/sonar.yaml too
 
 # ---- waypoint inside an obstacle (ch. 13) ------------------------------------------------
 unreachable_winding_turns: 1.0

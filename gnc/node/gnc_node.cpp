@@ -223,6 +223,11 @@ class GncNode : public runtime::NodeBase {
     }
     // ---- guidance
     LosOutput g = los_->last();
+    if (ref_ && ref_->has() && ref_->latest().skip_waypoint_number > 0 &&
+        usable(ref_->latest(), t) && los_->skip(ref_->latest().skip_waypoint_number - 1)) {
+      std::cerr << "gnc: waypoint index " << ref_->latest().skip_waypoint_number - 1
+                << " declared unreachable by the CAS at t=" << t << " s: skipped\n";
+    }
     if (est) g = los_->update(est->north_m, est->east_m, est->yaw_rad, dt);
     VerticalRequest own;
     own.mode = VerticalMode::kAltitude;

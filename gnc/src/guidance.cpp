@@ -47,7 +47,8 @@ LosOutput LosGuidance::update(double north_m, double east_m, double vehicle_yaw_
   yaw_unwrapped_ = have_yaw_ ? math::unwrap_near(vehicle_yaw_rad, yaw_unwrapped_) : vehicle_yaw_rad;
   have_yaw_ = true;
   LosOutput o;
-  o.switched = false;
+  o.switched = skip_pending_;  // a skip() since the last update began a new leg
+  skip_pending_ = false;
   const int n = static_cast<int>(wps_.size());
   auto leg_start = [&](int i, double& sn, double& se) {
     if (i == 0) {
@@ -135,6 +136,14 @@ LosOutput LosGuidance::update(double north_m, double east_m, double vehicle_yaw_
   o.mission_complete = false;
   out_ = o;
   return out_;
+}
+
+bool LosGuidance::skip(int index) {
+  if (index < 0 || index != index_ || index_ >= static_cast<int>(wps_.size())) return false;
+  ++index_;
+  y_int_ = 0.0;
+  skip_pending_ = true;
+  return true;
 }
 
 }  // namespace auvsil::gnc

@@ -21,6 +21,10 @@ struct SyntheticSonar {
   double max_range_m = 50.0;
   double step_m = 0.01;
   double quantum_m = 0.0;  // > 0: ranges rounded up to this (the emulator's 0.1 m iteration)
+  // FLS lines across each beam, evenly over beam_across_deg with both edges (the emulator's
+  // lines_per_beam); 1 = the beam centre only.
+  int fls_lines_across = 1;
+  double fls_beam_across_deg = 15.0;
   Eigen::Vector3d fls_mount{2.2, 0.0, 0.1};
   Eigen::Vector3d sss_port_mount{0.0, -0.375, 0.0}, sss_stbd_mount{0.0, 0.375, 0.0};
   Eigen::Vector3d valt_mount{0.5, 0.0, 0.375};
@@ -62,7 +66,17 @@ struct SyntheticSonar {
     for (int i = 0; i < kFlsBeams; ++i) {
       const double el = (-22.5 + 45.0 * i / 44.0) * kDeg;
       f.fls_beam_angle_rad[i] = el;
-      f.fls[i] = march(solid, s, fls_mount, Eigen::Vector3d(std::cos(el), 0.0, -std::sin(el)));
+      f.fls[i] = {max_range_m, static_cast<int8_t>(Hit::kNone)};
+      for (int l = 0; l < fls_lines_across; ++l) {
+        const double az = fls_lines_across == 1
+                              ? 0.0
+                              : (-0.5 + static_cast<double>(l) / (fls_lines_across - 1)) *
+                                    fls_beam_across_deg * kDeg;
+        const RawRange r = march(solid, s, fls_mount,
+                                 Eigen::Vector3d(std::cos(el) * std::cos(az),
+                                                 std::cos(el) * std::sin(az), -std::sin(el)));
+        if (r.hit != static_cast<int8_t>(Hit::kNone) && r.range_m < f.fls[i].range_m) f.fls[i] = r;
+      }
     }
     f.vertical_altimeter = march(solid, s, valt_mount, Eigen::Vector3d(0, 0, 1));
     f.forward_altimeter = march(solid, s, Eigen::Vector3d(1.5, 0, 0.3), Eigen::Vector3d(1, 0, 1));

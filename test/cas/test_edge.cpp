@@ -129,6 +129,87 @@ TEST(EdgeFollower, ConvergesToTheReferenceDistanceAlongAWall) {
   EXPECT_NEAR(math::wrap_pi(yaw), 0.0, 3 * kDeg);
 }
 
+TEST(EdgeGuard, SteepestApproachFromTheTurnRadius) {
+  CasParams p;
+  const double u = 2.05, radius = u / p.max_yaw_rate_radps, lag = u * p.edge_turn_lag_s;
+  EXPECT_EQ(edge_max_approach_rad(15.0, u, p), 0.0);  // at critical + margin: no approach
+  EXPECT_EQ(edge_max_approach_rad(10.0, u, p), 0.0);
+  EXPECT_NEAR(edge_max_approach_rad(1000.0, u, p), 90 * kDeg, 1e-12);
+  for (double d : {16.0, 20.0, 25.0, 35.0}) {
+    const double a = edge_max_approach_rad(d, u, p);
+    EXPECT_NEAR(radius * (1 - std::cos(a)) + lag * std::sin(a), d - 15.0, 1e-6) << d;
+  }
+  EXPECT_LT(edge_max_approach_rad(20.0, u, p), edge_max_approach_rad(25.0, u, p));
+  // The edge line of figure 10.2: side-scan 16 m abeam, echo 12 m ahead.
+  EdgeMeasurement e;
+  e.side_valid = e.ff_valid = true;
+  e.side_range_m = 16.0;
+  e.ahead_forward_m = 12.0;
+  double d_perp = 0, angle = 0;
+  ASSERT_TRUE(edge_approach(e, 0.0, u, d_perp, angle));
+  EXPECT_NEAR(d_perp, 16.0 * 12.0 / 20.0, 1e-12);
+  EXPECT_NEAR(angle, std::atan2(16.0, 12.0), 1e-12);
+  // Without an echo ahead: from the closing rate; opening or parallel: no approach.
+  e.ff_valid = false;
+  ASSERT_TRUE(edge_approach(e, -1.0, u, d_perp, angle));
+  EXPECT_NEAR(angle, std::asin(1.0 / u), 1e-12);
+  EXPECT_NEAR(d_perp, 16.0 * std::cos(angle), 1e-12);
+  EXPECT_FALSE(edge_approach(e, 0.5, u, d_perp, angle));
+}
+
+// Closed loop: edge following starts 50 m short of a wall straight ahead (the vertical
+// obstacle of 11.4 after the reflexive climbs), with a heading loop whose yaw rate lags.
+// Law 10.3.1 alone turns too late and comes within 10 m; the approach guard keeps the
+// critical distance and most of the margin.
+double least_distance_to_wall_ahead(bool guard, double wall_north = 50.0, double lag_s = 0.0) {
+  CasParams p;
+  p.edge_approach_guard = guard;
+  EdgeFollower ef;
+  GuidanceInput g;
+  g.waypoint_index = 1;
+  g.leg_end_north_m = 5000;
+  g.altitude_ref_m = 20;
+  ef.start(Side::kStarboard, g, 0.0, p, 2.05);
+  const test::Solid wall = [&](double n, double, double) { return n >= wall_north; };
+  test::SyntheticSonar sonar;
+  sonar.step_m = 0.02;
+  VehicleState s = test::level_state(45);
+  double yaw = 0.0, r = 0.0, r_lag = 0.0, least = 1e9;
+  const double J = p.yaw_inertia_kgm2, D = p.yaw_damping_nms, Kp = p.heading_kp_nm_per_rad,
+               Kd = p.heading_kd_nms_per_rad;
+  bool guarded = false;
+  for (int i = 1; i <= 900; ++i) {  // 90 s
+    const double t = 0.1 * i;
+    const SonarFrame f = sonar.frame(wall, s, static_cast<int64_t>(t * 1e6) - 50'000);
+    const SonarMeasurements m = preprocess_sonar(f, s, static_cast<int64_t>(t * 1e6), p);
+    g.cross_track_m = s.east_m;
+    g.along_track_m = s.north_m;
+    const double psi_ref = ef.step(m, s, yaw, g, kNoIce, t, p);
+    guarded = guarded || ef.guard_active();
+    for (int k = 0; k < 10; ++k) {
+      const double dt = 0.01;
+      r += (Kp * (psi_ref - yaw) - (D + Kd) * r) / J * dt;
+      r = std::clamp(r, -p.max_yaw_rate_radps, p.max_yaw_rate_radps);  // full rudder
+      r_lag += lag_s > 0 ? (r - r_lag) * dt / lag_s : r - r_lag;
+      yaw += r_lag * dt;
+      s.north_m += 2.05 * std::cos(yaw) * dt;
+      s.east_m += 2.05 * std::sin(yaw) * dt;
+      least = std::min(least, wall_north - s.north_m);
+    }
+    s.yaw_rad = math::wrap_pi(yaw);
+  }
+  EXPECT_EQ(guarded, guard);
+  EXPECT_NEAR(math::wrap_pi(yaw), 90 * kDeg, 15 * kDeg);  // along the wall, to starboard
+  return least;
+}
+
+TEST(EdgeFollower, ApproachGuardKeepsTheCriticalDistanceFromAWallAhead) {
+  // 50 m short of the wall, 2 s of yaw-rate lag (a sweep over 40-50 m and 0-3 s: without
+  // the guard -17..4 m, i.e. into the wall, with it 12..15 m).
+  EXPECT_LT(least_distance_to_wall_ahead(false, 50.0, 2.0), 10.0);
+  EXPECT_GT(least_distance_to_wall_ahead(true, 50.0, 2.0), 13.0);
+}
+
 TEST(EdgeFollower, EndsBackOnTheLinePastTheObstacle) {
   CasParams p;
   EdgeFollower ef;
@@ -152,9 +233,32 @@ TEST(EdgeFollower, EndsBackOnTheLinePastTheObstacle) {
   EdgeFollower ef2;
   g.along_track_m = 100;
   ef2.start(Side::kStarboard, g, 0.0, p, 2.05);
-  g.waypoint_index = 3;  // the leg changed (waypoint reached): done
+  g.waypoint_index = 3;  // the leg changed (waypoint reached), nothing alongside: done
   ef2.step(m, s, 0.0, g, kNoIce, 1.0, p);
   EXPECT_TRUE(ef2.finished());
+  // A new leg with the edge still alongside (a waypoint passed round the obstacle, 11.4): go
+  // on round it and end on the new leg's line.
+  EdgeFollower ef3;
+  g.waypoint_index = 2;
+  g.along_track_m = 100;
+  ef3.start(Side::kStarboard, g, 0.0, p, 2.05);
+  SonarFrame wall = test::open_water_frame(0);
+  wall.sss_port = {22.0, 1};
+  const SonarMeasurements alongside = preprocess_sonar(wall, s, 50'000, p);
+  g.waypoint_index = 3;
+  g.cross_track_m = 60;
+  g.along_track_m = 0;
+  ef3.step(alongside, s, 0.0, g, kNoIce, 30.0, p);
+  EXPECT_FALSE(ef3.finished());
+  EXPECT_EQ(ef3.legs_changed(), 1);
+  g.cross_track_m = 20;
+  g.along_track_m = 40;
+  ef3.step(alongside, s, 0.0, g, kNoIce, 50.0, p);
+  EXPECT_FALSE(ef3.finished());
+  g.cross_track_m = 1.0;
+  g.along_track_m = 90;
+  ef3.step(m, s, 0.0, g, kNoIce, 80.0, p);
+  EXPECT_TRUE(ef3.finished());
 }
 
 TEST(UnreachableWaypoint, WindingRoundTheWaypointOrRejoiningBeyondIt) {

@@ -114,6 +114,7 @@ SonarMeasurements scan(const test::Solid& solid, const VehicleState& s, double q
   test::SyntheticSonar sonar;
   sonar.quantum_m = quantum;
   CasParams p;
+  p.fls_beam_across_rad = 0.0;  // a pencil beam, as this synthetic sonar casts
   return preprocess_sonar(sonar.frame(solid, s, 0, false), s, 50'000, p);
 }
 
@@ -134,6 +135,36 @@ TEST(IceDetection, LevelIceWithin5cm) {
       }
     }
   }
+}
+
+TEST(IceDetection, LevelIceWithin5cmWithLinesAcrossTheBeam) {
+  // As the emulator: the shortest of 3 lines across each 15 deg beam. Nose down (or rolled),
+  // an edge line looks more upward than the centre and returns first; taking the echo along
+  // the beam centre put the ice 0.1 m too deep in closed loop. The estimate takes the beam's
+  // most upward direction.
+  const test::Solid solid = [](double, double, double z) { return z <= 30.0 || z >= 120.0; };
+  test::SyntheticSonar sonar;
+  sonar.fls_lines_across = 3;
+  sonar.step_m = 0.002;
+  CasParams p;
+  double worst_centre_m = 0.0;
+  for (double depth : {40.0, 43.0}) {
+    for (double pitch : {-5.0, -2.0, 0.0, 6.0}) {
+      for (double roll : {-1.0, 0.0, 0.8}) {
+        VehicleState s = test::level_state(depth, 30 * kDeg);
+        s.pitch_rad = pitch * kDeg;
+        s.roll_rad = roll * kDeg;
+        const SonarMeasurements m = preprocess_sonar(sonar.frame(solid, s, 0, false), s, 50'000, p);
+        const auto d = scan_ice_depth(m, 70 * kDeg);
+        ASSERT_TRUE(d.has_value()) << depth << " " << pitch << " " << roll;
+        EXPECT_NEAR(*d, 30.0, 0.05) << depth << " " << pitch << " " << roll;
+        for (const FlsPoint& pt : m.fls)
+          if (pt.echo && pt.depth_m < 35.0)
+            worst_centre_m = std::max(worst_centre_m, pt.depth_m - 30.0);
+      }
+    }
+  }
+  EXPECT_GT(worst_centre_m, 0.1);  // the beam-centre estimate would miss the target
 }
 
 TEST(IceDetection, KeelGivesTheLowestIcePoint) {

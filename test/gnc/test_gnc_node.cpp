@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "auvsil/actuator_cmd_t.hpp"
+#include "auvsil/autopilot_ref_t.hpp"
 #include "auvsil/gnc/closed_loop.hpp"
 #include "auvsil/gnc/gnc_node.hpp"
 #include "auvsil/guidance_t.hpp"
@@ -97,6 +98,39 @@ class TestSonar : public runtime::NodeBase {
   sensors::SonarModel model_;
 };
 
+// CAS stand-in: passes gnc's guidance back as AUTOPILOT_REF and, from skip_after_s on,
+// declares waypoint skip_index unreachable (thesis ch. 13) while it is the active one.
+class TestCas : public runtime::NodeBase {
+ public:
+  TestCas(int skip_index, double skip_after_s)
+      : NodeBase("cas", 10.0, "test cas"),
+        in_(add_input<guidance_t>("GUIDANCE", 10.0, runtime::Need::kRequired, "guidance")),
+        out_(add_output<autopilot_ref_t>("AUTOPILOT_REF", 10.0, "refs")),
+        skip_index_(skip_index),
+        skip_after_s_(skip_after_s) {}
+  void step(const runtime::TickContext& ctx) override {
+    guidance_t g{};  // before the first GUIDANCE: heading north at nominal speed
+    g.speed_ref_mps = 2.05;
+    g.waypoint_index = -1;
+    if (in_.has()) g = in_.latest();
+    autopilot_ref_t r{};
+    r.yaw_ref_rad = g.yaw_ref_rad;
+    r.pitch_ref_rad = g.pitch_ref_rad;
+    r.vertical_mode = autopilot_ref_t::VERTICAL_ALTITUDE;
+    r.speed_ref_mps = g.speed_ref_mps;
+    r.priority = autopilot_ref_t::PRIORITY_ROLL;
+    if (ctx.t_s() >= skip_after_s_ && g.waypoint_index == skip_index_)
+      r.skip_waypoint_number = skip_index_ + 1;
+    out_.publish(r);
+  }
+
+ private:
+  runtime::Input<guidance_t>& in_;
+  runtime::Output<autopilot_ref_t>& out_;
+  int skip_index_;
+  double skip_after_s_;
+};
+
 struct RunResult {
   runtime::RunSummary summary;
   std::map<std::string, int> counts;
@@ -106,7 +140,7 @@ struct RunResult {
 };
 
 RunResult run(const std::string& scenario_yaml, double max_time_s, double n0, double e0, double d0,
-              double yaw0) {
+              double yaw0, std::unique_ptr<runtime::NodeBase> cas = nullptr) {
   const auto dir =
       std::filesystem::temp_directory_path() / ("gnc_node_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
@@ -133,9 +167,12 @@ RunResult run(const std::string& scenario_yaml, double max_time_s, double n0, do
   const plant::VehicleParams vp = plant::load_vehicle(kConfig + "/vehicle/hugin1000.yaml");
   host.add(std::make_unique<TestPlant>(vp, n0, e0, d0, yaw0, 2.05));
   host.add(std::make_unique<TestSonar>(150.0));
-  auto g = gnc::make_gnc_node(true);
-  g->configure({{"scenario", path.string()}, {"config_dir", kConfig}, {"no-cas", "true"}});
+  auto g = gnc::make_gnc_node(cas == nullptr);
+  std::map<std::string, std::string> args{{"scenario", path.string()}, {"config_dir", kConfig}};
+  if (!cas) args["no-cas"] = "true";
+  g->configure(args);
   host.add(std::move(g));
+  if (cas) host.add(std::move(cas));
   res.summary = host.run();
   std::filesystem::remove_all(dir);
   return res;
@@ -199,4 +236,29 @@ TEST(GncNode, ReferenceStepsRunTheAutopilotTestAndAreDeterministic) {
   EXPECT_NEAR(a.guidance.back().yaw_ref_rad, std::numbers::pi / 2, 1e-12);
   const RunResult b = run(yaml, 60.0, 0, 0, 120, 0);
   EXPECT_EQ(a.payloads, b.payloads);  // same scenario and seed: the same bytes
+}
+
+TEST(GncNode, WaypointTheCasDeclaresUnreachableIsSkippedAndTheMissionGoesOn) {
+  // Waypoint 0 is 400 m ahead; at 10 s the CAS declares it unreachable: gnc turns for
+  // waypoint 1 on the leg starting at waypoint 0 and completes the mission.
+  const std::string yaml = "name: gnc_node_skip\nterrain: {bottom: " + kTerrain +
+                           "}\nstart: {north_m: 0, east_m: 0, depth_m: 125, heading_deg: 0, "
+                           "speed_mps: 2.05}\nwaypoints:\n"
+                           "  - {north_m: 400, east_m: 0, altitude_m: 20}\n"
+                           "  - {north_m: 0, east_m: 60, altitude_m: 20}\n"
+                           "max_time_s: 300\nseed: 3\n";
+  const RunResult r = run(yaml, 300.0, 0, 0, 125, 0, std::make_unique<TestCas>(0, 10.0));
+  EXPECT_EQ(r.summary.reason, "mission complete");
+  ASSERT_FALSE(r.guidance.empty());
+  double t_switch = -1, north_max = 0;
+  for (const auto& g : r.guidance)
+    if (g.waypoint_index == 1 && t_switch < 0) {
+      t_switch = 1e-6 * static_cast<double>(g.utime);
+      EXPECT_EQ(g.leg_start_north_m, 400.0);  // the next leg starts from the skipped waypoint
+    }
+  for (const auto& s : r.est) north_max = std::max(north_max, s.north_m);
+  EXPECT_GT(t_switch, 10.0);
+  EXPECT_LT(t_switch, 10.5);   // within a few ticks of the request
+  EXPECT_LT(north_max, 60.0);  // it never went on to waypoint 0
+  EXPECT_EQ(r.guidance.back().waypoint_index, 1);
 }

@@ -300,6 +300,32 @@ TEST(Los, CircleOfAcceptanceSwitchesAndCompletes) {
   EXPECT_TRUE(g.complete());
 }
 
+TEST(Los, SkipMovesPastOnlyTheActiveWaypoint) {
+  // Thesis ch. 13: the CAS declares the active waypoint unreachable; the next leg
+  // starts from the skipped waypoint and the mission goes on.
+  LosConfig c;
+  LosGuidance g(c, 0, 0, {{100, 0, 20}, {100, 100, 30}, {0, 100, 40}});
+  auto o = g.update(50, 0, 0, 0.1);
+  EXPECT_EQ(o.waypoint_index, 0);
+  EXPECT_FALSE(g.skip(1));  // not the active one: ignored
+  EXPECT_FALSE(g.skip(-1));
+  EXPECT_TRUE(g.skip(0));
+  EXPECT_FALSE(g.skip(0));  // a repeated request for the same waypoint is harmless
+  o = g.update(50, 0, 0, 0.1);
+  EXPECT_EQ(o.waypoint_index, 1);
+  EXPECT_TRUE(o.switched);
+  EXPECT_NEAR(o.leg_start_north_m, 100, 0);
+  EXPECT_NEAR(o.leg_start_east_m, 0, 0);
+  EXPECT_NEAR(o.altitude_ref_m, 30, 0);
+  o = g.update(50, 1, 0, 0.1);
+  EXPECT_FALSE(o.switched);
+  EXPECT_TRUE(g.skip(1));
+  EXPECT_TRUE(g.skip(2));
+  o = g.update(50, 1, 0, 0.1);
+  EXPECT_TRUE(o.mission_complete);
+  EXPECT_FALSE(g.skip(3));
+}
+
 TEST(Los, HeadingIsUnwrappedAndTakesTheShortestTurn) {
   LosConfig c;
   // Leg to the south-west-ish: desired about +-pi. Vehicle heading 179 deg.

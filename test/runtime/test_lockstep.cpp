@@ -155,7 +155,9 @@ ProcessRun run_processes(const std::vector<TestNodeConfig>& nodes,
   run.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   for (size_t i = 0; i < pids.size(); ++i) {
     const int code = wait_exit(pids[i], nodes[i].name == may_hang ? 0.5 : 10.0);
-    if (nodes[i].name != may_hang) EXPECT_NE(code, -1) << nodes[i].name << " did not exit";
+    if (nodes[i].name != may_hang) {
+      EXPECT_NE(code, -1) << nodes[i].name << " did not exit";
+    }
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   stop = true;

@@ -115,7 +115,7 @@ class CasNode : public runtime::NodeBase {
     r.min_depth_m = out.ref.min_depth_m;
     r.speed_ref_mps = out.ref.speed_ref_mps;
     r.priority = static_cast<int8_t>(out.ref.priority);
-    // out.ref.skip_waypoint_index has no field in autopilot_ref_t yet (see docs/cas.md).
+    r.skip_waypoint_number = out.ref.skip_waypoint_index + 1;  // -1 (none) -> 0
     ref_->publish(r);
 
     const cas::CasStatus& st = out.status;
@@ -148,7 +148,15 @@ class CasNode : public runtime::NodeBase {
       throw runtime::ConfigError(path + ": cannot read: " + e.what());
     }
     YAML::Node n = scenario_block ? root["sonar"] : root;
-    if (!n || !n.IsMap() || !n["fls"] || !n["fls"]["position_body_m"]) return;
+    if (!n || !n.IsMap() || !n["fls"] || !n["fls"].IsMap()) return;
+    if (const YAML::Node w = n["fls"]["beam_across_deg"]) {
+      try {
+        p.fls_beam_across_rad = w.as<double>() * 3.14159265358979323846 / 180.0;
+      } catch (const YAML::Exception&) {
+        throw runtime::ConfigError(path + ": key fls.beam_across_deg must be a number");
+      }
+    }
+    if (!n["fls"]["position_body_m"]) return;
     const YAML::Node pos = n["fls"]["position_body_m"];
     if (!pos.IsSequence() || pos.size() != 3)
       throw runtime::ConfigError(path + ": key fls.position_body_m must be [x, y, z] in metres");

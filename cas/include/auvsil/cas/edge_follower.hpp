@@ -75,6 +75,20 @@ EdgeMeasurement edge_measure(const SonarMeasurements& sonar, const VehicleState&
 double edge_law(double yaw_unwrapped_rad, Side side, double distance_m, double distance_rate_mps,
                 double ff_away_rad, double u0_mps, const EdgeGains& g, const CasParams& p);
 
+// Approach guard (not in the thesis; law 10.3.1 is linear in the angle to the edge and 8x
+// slower than the heading loop, so heading in steeply close to an edge it turns away late).
+// The steepest angle towards an edge at perpendicular distance d_perp from which a full-rate
+// turn (radius u / max_yaw_rate, after edge_turn_lag_s) still levels off before
+// critical_distance + trigger_margin: R (1 - cos a) + u lag sin a <= room. 0 when no room.
+double edge_max_approach_rad(double d_perp_m, double u_mps, const CasParams& p);
+
+// The edge of figure 10.2 as seen now: perpendicular distance and the angle the heading makes
+// towards it, from the side-scan range d and the FLS echo x ahead (d_perp = d x / |(d, x)|,
+// angle atan(d / x)), or, without an echo ahead, from the closing rate (angle
+// asin(-d_rate / u), d_perp = d cos(angle)). false when neither says the edge is approached.
+bool edge_approach(const EdgeMeasurement& e, double d_rate_mps, double u_mps, double& d_perp_m,
+                   double& angle_rad);
+
 class EdgeFollower {
  public:
   void start(Side side, const GuidanceInput& g, double t_s, const CasParams& p, double u0_mps);
@@ -82,7 +96,7 @@ class EdgeFollower {
   double step(const SonarMeasurements& sonar, const VehicleState& state, double yaw_unwrapped_rad,
               const GuidanceInput& g, const std::array<bool, kFlsBeams>& ice, double t_s,
               const CasParams& p);
-  // Back on the waypoint line past the obstacle (or the leg changed).
+  // Back on the waypoint line past the obstacle (a new leg with nothing alongside, mission end).
   bool finished() const { return finished_; }
   // Ended because the heading turned through edge_max_turns full turns (orbiting a peak).
   bool orbiting() const { return orbiting_; }
@@ -92,6 +106,10 @@ class EdgeFollower {
   const EdgeGains& gains() const { return gains_; }
   const EdgeMeasurement& last() const { return last_; }
   double start_time_s() const { return start_s_; }
+  // The approach guard set the last yaw reference.
+  bool guard_active() const { return guard_active_; }
+  // New legs met while following this edge (re-anchored, not ended).
+  int legs_changed() const { return legs_changed_; }
 
  private:
   bool active_ = false;
@@ -108,6 +126,8 @@ class EdgeFollower {
   double last_yaw_ = 0.0, turned_rad_ = 0.0;
   bool have_prev_ = false;
   double prev_d_ = 0.0, d_rate_ = 0.0;
+  bool guard_active_ = false;
+  int legs_changed_ = 0;
   EdgeMeasurement last_;
 };
 

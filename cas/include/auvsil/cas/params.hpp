@@ -81,6 +81,10 @@ struct CasParams {
   double edge_leave_cross_track_m = 5.0;  // must have left the line by this before it can end
   double edge_end_cross_track_m = 2.0;    // back within this of the line (or across it): end
   double edge_derivative_filter_s = 2.0;  // time constant of the d(d)/dt filter
+  // Approach guard: heading in towards the edge no steeper than a full-rate turn (radius
+  // u / max_yaw_rate, after this lag) levels off from before critical + trigger margin.
+  double edge_turn_lag_s = 2.0;
+  bool edge_approach_guard = true;
   double edge_ahead_margin_m = 0.0;  // FLS bottom hit shallower than depth + altitude_ref - this
   bool ice_reset_after_edge_follow = true;  // thesis 10.4
 
@@ -106,6 +110,8 @@ struct CasParams {
   double max_valid_range_m = 1000.0;          // ranges above this are rejected as garbage
   // Sonar mount points in the body frame [m] (must match config/sensors/sonar.yaml).
   std::array<double, 3> fls_mount_body_m{2.2, 0.0, 0.1};
+  // FLS beam width across the fan (sensors/sonar.yaml fls.beam_across_deg, table 4.1: 15 deg).
+  double fls_beam_across_rad = 15.0 * 3.14159265358979323846 / 180.0;
 
   // ---- waypoint inside an obstacle (ch. 13) ---------------------------------
   double unreachable_winding_turns = 1.0;  // edge following round the waypoint this many turns

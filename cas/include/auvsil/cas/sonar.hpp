@@ -38,6 +38,11 @@ struct FlsPoint {
   Eigen::Vector3d ned_rel_m = Eigen::Vector3d::Zero();  // hit point minus vehicle position, NED
   double forward_m = 0.0;  // horizontal distance along the heading (fan plane, NED)
   double depth_m = 0.0;    // absolute NED depth of the hit point
+  // Depth of the echo taken along the beam's most upward direction across its width (vertical
+  // fan): the shortest range over a beam comes from its direction nearest the surface normal,
+  // which for ice (a face looking down) is the most upward one. Exact for level ice at any
+  // attitude; the beam centre is not when the vehicle pitches or rolls (10.4, ice depth).
+  double ice_depth_m = 0.0;
 };
 
 struct SonarMeasurements {

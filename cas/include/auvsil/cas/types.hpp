@@ -77,7 +77,8 @@ struct AutopilotRef {
   double min_depth_m = 0.0;
   double speed_ref_mps = 0.0;
   Priority priority = Priority::kRoll;
-  // Proposed field (not in autopilot_ref_t yet): index of a waypoint gnc should skip, -1 none.
+  // Index of a waypoint gnc should skip, -1 none (sent as autopilot_ref_t.skip_waypoint_number =
+  // index + 1).
   int32_t skip_waypoint_index = -1;
 };
 

@@ -59,6 +59,11 @@ class LosGuidance {
   // vehicle_yaw_rad may be wrapped; the guidance tracks its own unwrapped copy.
   LosOutput update(double north_m, double east_m, double vehicle_yaw_rad, double dt_s);
 
+  // Moves on past waypoint `index` when it is the active one (the CAS declared it
+  // unreachable, thesis ch. 13); the next leg starts from the skipped waypoint.
+  // Returns true when it skipped.
+  bool skip(int index);
+
   const LosOutput& last() const { return out_; }
   bool complete() const { return index_ >= static_cast<int>(wps_.size()); }
   double integral_state_m() const { return y_int_; }
@@ -72,6 +77,7 @@ class LosGuidance {
   double y_int_ = 0.0;
   bool have_yaw_ = false;
   bool have_ref_ = false;
+  bool skip_pending_ = false;
   double yaw_unwrapped_ = 0.0;
   LosOutput out_;
 };
