@@ -1,11 +1,13 @@
 # Sonar emulator: pure algorithms (auvsil_sonar_lib), the node (auvsil_sonar), the benchmark.
-find_package(ZLIB REQUIRED)
+# Intel ISA-L (Debian libisal-dev) deflates the FLS image's PNG: ~3x zlib's speed, same size.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ISAL REQUIRED IMPORTED_TARGET libisal)
 add_library(auvsil_sonar_lib STATIC src/sonar.cpp src/sonar_config.cpp src/fls_image.cpp
                              src/png_palette.cpp)
 target_include_directories(auvsil_sonar_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(auvsil_sonar_lib SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(auvsil_sonar_lib PUBLIC auvsil_world auvsil_math auvsil_lcmtypes auvsil_config
-                                              ${OpenCV_LIBS} ZLIB::ZLIB)
+                                              ${OpenCV_LIBS} PkgConfig::ISAL)
 target_compile_options(auvsil_sonar_lib PRIVATE -O3)
 
 # The node (needs the runtime and the scenario loader).

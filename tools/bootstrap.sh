@@ -27,7 +27,7 @@ say() { printf '[bootstrap] %s\n' "$*"; }
 # ---- 1. system packages -------------------------------------------------------
 APT_PACKAGES=(
   build-essential cmake ninja-build pkg-config git
-  libeigen3-dev libyaml-cpp-dev libgtest-dev zlib1g-dev
+  libeigen3-dev libyaml-cpp-dev libgtest-dev libisal-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   libglib2.0-0 default-jdk-headless
   python3 python3-venv clang-format

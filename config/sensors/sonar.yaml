@@ -55,7 +55,7 @@ image:                            # FLS_IMAGE fan picture (5 Hz)
   display_max_db: -25.0
   speckle: true
   colormap: copper                # copper | bone | hot | jet | viridis | gray
-  png_compression: 1
+  png_compression: 1              # ISA-L deflate level 0-3 (1: fast, zlib-1 size)
   seed: 1
 
 world:                            # how the terrain grids are read

@@ -217,7 +217,8 @@ int main() {
   std::printf("%-34s %10.2f us  (point: %.2f us)\n", "least distance, 4.5 m segment", us_seg,
               1e6 * seconds(t0, t1) / nq);
 
-  // One FLS image.
+  // One FLS image. OpenCV on one thread: thread CPU time then counts all of the image's work.
+  cv::setNumThreads(1);
   const sensors::FlsImager imager(sensors::SonarConfig::thesis_default(),
                                   sensors::FlsImageConfig{});
   sensors::FlsImage img;

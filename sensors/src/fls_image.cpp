@@ -53,6 +53,8 @@ FlsImager::FlsImager(const SonarConfig& sonar, const FlsImageConfig& cfg)
     throw ConfigError("fls image: display_max_db must exceed display_min_db");
   if (!(cfg_.pulse_length_m > 0.0) || !(cfg_.pattern_sigma_fraction > 0.0))
     throw ConfigError("fls image: pulse_length_m and pattern_sigma_fraction must be > 0");
+  if (cfg_.png_compression < 0 || cfg_.png_compression > 3)
+    throw ConfigError("fls image: png_compression must be in [0, 3]");
   // The echo model's lines: across each beam, weighted by a Gaussian pattern.
   const FlsMount& f = sonar_.fls;
   const double step = f.fov_rad / kFlsBeams;
@@ -76,59 +78,70 @@ FlsImager::FlsImager(const SonarConfig& sonar, const FlsImageConfig& cfg)
   m_per_px_ = std::max(m_per_px_, half_width_m / (0.5 * w - side_margin));
   apex_x_ = 0.5 * w;
   apex_y_ = h - bottom_margin;
-  map_x_.create(h, w, CV_32F);
-  map_y_.create(h, w, CV_32F);
+  // The remap's source is the polar image with a one-sample zero border, so every lookup
+  // stays inside it (the fast path): (1, 1) is bin 0 of beam 0, and pixels outside the fan
+  // read the zero corner (0, 0).
+  cv::Mat map_x(h, w, CV_32F), map_y(h, w, CV_32F);
   const double rmin = cfg_.min_range_m, bin_m = (rmax - rmin) / cfg_.range_bins;
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      const double dx = (x - apex_x_) * m_per_px_, dy = (apex_y_ - y) * m_per_px_;
-      const double r = std::hypot(dx, dy), phi = std::atan2(dx, dy);
-      float mx = -10.f, my = -10.f;
-      if (r >= rmin && r <= rmax && std::fabs(phi) <= half) {
-        mx = static_cast<float>((phi + half) / f.fov_rad * kFlsBeams - 0.5);
-        my = static_cast<float>((r - rmin) / bin_m - 0.5);
+  const int band_rows = 8;
+  for (int y0 = 0; y0 < h; y0 += band_rows) {
+    int x_lo = w, x_hi = -1;
+    for (int y = y0; y < std::min(h, y0 + band_rows); ++y) {
+      for (int x = 0; x < w; ++x) {
+        const double dx = (x - apex_x_) * m_per_px_, dy = (apex_y_ - y) * m_per_px_;
+        const double r = std::hypot(dx, dy), phi = std::atan2(dx, dy);
+        float mx = 0.f, my = 0.f;
+        if (r >= rmin && r <= rmax && std::fabs(phi) <= half) {
+          mx = static_cast<float>((phi + half) / f.fov_rad * kFlsBeams + 0.5);
+          my = static_cast<float>((r - rmin) / bin_m + 0.5);
+          x_lo = std::min(x_lo, x);
+          x_hi = std::max(x_hi, x);
+        }
+        map_x.at<float>(y, x) = mx;
+        map_y.at<float>(y, x) = my;
       }
-      map_x_.at<float>(y, x) = mx;
-      map_y_.at<float>(y, x) = my;
     }
+    // Row strips cropped to the fan: remap touches ~45 % of the picture.
+    if (x_hi >= x_lo) bands_.emplace_back(x_lo, y0, x_hi - x_lo + 1, std::min(band_rows, h - y0));
   }
   // Fixed-point maps: remap runs about twice as fast.
-  cv::convertMaps(map_x_, map_y_, map_fx_, map_fy_, CV_16SC2);
+  cv::convertMaps(map_x, map_y, map_fx_, map_fy_, CV_16SC2);
   // Overlay: range rings, fan edges, labels.
-  overlay_mask_ = cv::Mat::zeros(h, w, CV_8U);
-  cv::Mat& overlay_ = overlay_mask_;
+  cv::Mat overlay = cv::Mat::zeros(h, w, CV_8U);
   const cv::Scalar ink(255);
   const cv::Point apex(static_cast<int>(std::lround(apex_x_)),
                        static_cast<int>(std::lround(apex_y_)));
   const double ring_step = rmax > 60.0 ? 20.0 : 10.0;
   for (double rr = ring_step; rr <= rmax + 1e-9; rr += ring_step) {
     const int rp = static_cast<int>(std::lround(rr / m_per_px_));
-    cv::ellipse(overlay_, apex, cv::Size(rp, rp), -90.0, -half * kRad2Deg, half * kRad2Deg, ink, 1,
+    cv::ellipse(overlay, apex, cv::Size(rp, rp), -90.0, -half * kRad2Deg, half * kRad2Deg, ink, 1,
                 cv::LINE_8);
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.0f m", rr);
     const cv::Point at(apex.x + 3,
                        apex.y - rp + 12);  // just inside the ring, beside the centre line
-    cv::putText(overlay_, buf, at, cv::FONT_HERSHEY_PLAIN, 0.8, ink, 1, cv::LINE_8);
+    cv::putText(overlay, buf, at, cv::FONT_HERSHEY_PLAIN, 0.8, ink, 1, cv::LINE_8);
   }
   const double a0 = f.configuration == FlsConfiguration::kVertical ? -f.tilt_rad : f.azimuth_rad;
   for (int k = -1; k <= 1; ++k) {
     const double phi = k * half;
     const cv::Point end(apex.x + static_cast<int>(std::lround(rmax / m_per_px_ * std::sin(phi))),
                         apex.y - static_cast<int>(std::lround(rmax / m_per_px_ * std::cos(phi))));
-    cv::line(overlay_, apex, end, ink, 1, cv::LINE_8);
+    cv::line(overlay, apex, end, ink, 1, cv::LINE_8);
     char buf[32];
     std::snprintf(buf, sizeof buf, "%+.1f", (a0 + phi) * kRad2Deg);
     int base = 0;
     const cv::Size ts = cv::getTextSize(buf, cv::FONT_HERSHEY_PLAIN, 0.8, 1, &base);
     cv::Point at(end.x - ts.width / 2, std::max(ts.height + 2, end.y - 4));
     at.x = std::clamp(at.x, 1, w - ts.width - 1);
-    cv::putText(overlay_, buf, at, cv::FONT_HERSHEY_PLAIN, 0.8, ink, 1, cv::LINE_8);
+    cv::putText(overlay, buf, at, cv::FONT_HERSHEY_PLAIN, 0.8, ink, 1, cv::LINE_8);
   }
-  cv::putText(overlay_,
+  cv::putText(overlay,
               f.configuration == FlsConfiguration::kVertical ? "FLS vertical (elev deg)"
                                                              : "FLS horizontal (brg deg)",
               cv::Point(4, h - 10), cv::FONT_HERSHEY_PLAIN, 0.8, ink, 1, cv::LINE_8);
+  // Drawn once; each frame writes only these pixels.
+  cv::findNonZero(overlay, overlay_px_);
   // Palette: 0 black (outside), 1..254 the colormap, 255 the overlay ink.
   const std::string& cm = cfg_.colormap;
   cv::Mat ramp(256, 1, CV_8U), colors;
@@ -213,23 +226,45 @@ void FlsImager::echo(const world::World& world, const Pose& pose, uint64_t key, 
 
 void FlsImager::render(const world::World& world, const Pose& pose, uint64_t key, FlsImage& out,
                        bool encode, bool want_bgr) const {
-  cv::Mat db;
-  echo(world, pose, key, db);
+  echo(world, pose, key, out.db);
+  // out.polar is a view into `bordered`, which has a one-sample zero border; reused across
+  // frames (the border is never written).
+  const int nb = cfg_.range_bins;
+  cv::Size whole;
+  cv::Point ofs;
+  if (!out.polar.empty()) out.polar.locateROI(whole, ofs);
+  if (out.polar.empty() || out.polar.type() != CV_8U || whole != cv::Size(kFlsBeams + 2, nb + 2) ||
+      ofs != cv::Point(1, 1)) {
+    out.polar = cv::Mat::zeros(nb + 2, kFlsBeams + 2, CV_8U)(cv::Rect(1, 1, kFlsBeams, nb));
+  }
+  cv::Mat bordered = out.polar;
+  bordered.adjustROI(1, 1, 1, 1);
   // dB -> levels 1..254 (0 and 255 are reserved for the background and the overlay).
   const double scale = 253.0 / (cfg_.display_max_db - cfg_.display_min_db);
-  db.convertTo(out.polar, CV_8U, scale, 1.0 - cfg_.display_min_db * scale);
+  out.db.convertTo(out.polar, CV_8U, scale, 1.0 - cfg_.display_min_db * scale);
   cv::min(out.polar, 254, out.polar);
   cv::max(out.polar, 1, out.polar);
-  // Outside the fan the maps point far off the polar image: the constant border gives index 0.
-  cv::remap(out.polar, out.indexed, map_fx_, map_fy_, cv::INTER_LINEAR, cv::BORDER_CONSTANT,
-            cv::Scalar(0));
-  out.indexed.setTo(255, overlay_mask_);
+  // Index 0 outside the fan; the bands cover every pixel inside it.
+  const int w = cfg_.width_px, h = cfg_.height_px;
+  if (out.indexed.rows != h || out.indexed.cols != w || out.indexed.type() != CV_8U ||
+      !out.indexed.isContinuous())
+    out.indexed = cv::Mat(h, w, CV_8U);
+  out.indexed.setTo(0);
+  for (const cv::Rect& r : bands_) {
+    cv::Mat dst = out.indexed(r);
+    cv::remap(bordered, dst, map_fx_(r), map_fy_(r), cv::INTER_LINEAR, cv::BORDER_CONSTANT,
+              cv::Scalar(0));
+  }
+  uchar* const pix = out.indexed.data;
+  for (const cv::Point& q : overlay_px_) pix[q.y * w + q.x] = 255;
   if (want_bgr) cv::applyColorMap(out.indexed, out.bgr, palette_lut_);
   out.metres_per_px = m_per_px_;
   out.apex_x_px = apex_x_;
   out.apex_y_px = apex_y_;
-  out.png.clear();
-  if (encode) out.png = encode_png_palette(out.indexed, palette_, cfg_.png_compression);
+  if (encode)
+    encode_png_palette(out.indexed, palette_, cfg_.png_compression, out.png);
+  else
+    out.png.clear();
 }
 
 void FlsImager::to_message(const FlsImage& img, sonar_image_t& msg) const {

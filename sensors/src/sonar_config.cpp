@@ -101,7 +101,7 @@ void apply_sonar_yaml(const config::Node& n, SonarFileConfig& cfg) {
     c.colormap =
         im->choice_or("colormap", c.colormap, {"copper", "bone", "hot", "jet", "viridis", "gray"});
     c.png_compression =
-        static_cast<int>(im->integer_or("png_compression", c.png_compression, 0, 9));
+        static_cast<int>(im->integer_or("png_compression", c.png_compression, 0, 3));
     c.seed =
         static_cast<uint64_t>(im->integer_or("seed", static_cast<int64_t>(c.seed), 0, INT64_MAX));
     if (c.display_max_db <= c.display_min_db)

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "auvsil/math/rotation.hpp"
 #include "auvsil/runtime/errors.hpp"
@@ -284,6 +285,7 @@ TEST(SonarConfigFile, RepoFileMatchesThesisAndRefusesBadValues) {
   refuses("fls: {configuration: diagonal}\n", "configuration");
   refuses("max_rnge_m: 50\n", "max_rnge_m");
   refuses("noise: {dropout_probability: .nan}\n", "dropout_probability");
+  refuses("image: {png_compression: 4}\n", "png_compression");
 }
 
 TEST(FlsImage, WallEchoAtItsRangeDeterministicPng) {
@@ -326,4 +328,64 @@ TEST(FlsImage, WallEchoAtItsRangeDeterministicPng) {
   EXPECT_EQ(msg.encoding, "png");
   EXPECT_EQ(msg.n_bytes, static_cast<int32_t>(a.png.size()));
   EXPECT_GT(msg.metres_per_px, 0.0);
+}
+
+TEST(FlsImage, PalettePngDecodesAtEveryLevel) {
+  std::array<cv::Vec3b, 256> pal{};
+  cv::Mat lut(256, 1, CV_8UC3);
+  for (int i = 0; i < 256; ++i) {
+    pal[i] = cv::Vec3b(static_cast<uchar>(i), static_cast<uchar>(255 - i),
+                       static_cast<uchar>((7 * i) & 255));
+    lut.at<cv::Vec3b>(i) = pal[i];
+  }
+  // Incompressible noise (the output bound), an odd width, and a mostly empty picture.
+  cv::Mat noise(440, 360, CV_8U), odd(37, 101, CV_8U), sparse = cv::Mat::zeros(440, 360, CV_8U);
+  cv::randu(noise, 0, 256);
+  cv::randu(odd, 0, 256);
+  cv::circle(sparse, {180, 220}, 100, 255, 1);
+  std::vector<uint8_t> buf;
+  for (const cv::Mat& img : {noise, odd, sparse}) {
+    cv::Mat want;
+    cv::applyColorMap(img, want, lut);
+    for (int level = 0; level <= 3; ++level) {
+      encode_png_palette(img, pal, level, buf);
+      EXPECT_EQ(buf, encode_png_palette(img, pal, level));
+      const cv::Mat got = cv::imdecode(buf, cv::IMREAD_COLOR);
+      ASSERT_FALSE(got.empty()) << "level " << level;
+      EXPECT_EQ(cv::norm(got, want, cv::NORM_INF), 0.0) << "level " << level;
+    }
+  }
+  EXPECT_LT(encode_png_palette(sparse, pal, 1).size(), 4000u);
+  EXPECT_THROW(encode_png_palette(noise, pal, 4), std::invalid_argument);
+  EXPECT_THROW(encode_png_palette(cv::Mat(8, 8, CV_8UC3), pal, 1), std::invalid_argument);
+}
+
+TEST(FlsImage, ReusedFrameMatchesAFreshOne) {
+  const World w(sample(
+      120, 5.0, [](double n, double e) { return -120.0 + 10.0 * std::sin(0.05 * n + 0.03 * e); },
+      -300.0, -300.0));
+  const FlsImager imager(SonarConfig::thesis_default(), FlsImageConfig{});
+  Pose a, b;
+  a.depth_m = 100.0;
+  b.depth_m = 95.0;
+  b.yaw_rad = 0.7;
+  b.pitch_rad = 0.1;
+  FlsImage reused, fresh;
+  imager.render(w, a, 1, reused, true, true);
+  imager.render(w, b, 2, reused, true, true);
+  imager.render(w, b, 2, fresh, true, true);
+  EXPECT_EQ(cv::norm(reused.polar, fresh.polar, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(reused.indexed, fresh.indexed, cv::NORM_INF), 0.0);
+  EXPECT_EQ(reused.png, fresh.png);
+  // Levels stay in 1..254 inside the fan, 0 outside, 255 on the overlay.
+  double lo = 0, hi = 0;
+  cv::minMaxLoc(fresh.polar, &lo, &hi);
+  EXPECT_GE(lo, 1.0);
+  EXPECT_LE(hi, 254.0);
+  EXPECT_EQ(fresh.indexed.at<uchar>(fresh.indexed.rows - 1, 0), 0);
+  EXPECT_GT(cv::countNonZero(fresh.indexed == 255), 500);
+  EXPECT_GT(cv::countNonZero((fresh.indexed > 0) & (fresh.indexed < 255)), 50000);
+  const cv::Mat decoded = cv::imdecode(fresh.png, cv::IMREAD_COLOR);
+  ASSERT_FALSE(decoded.empty());
+  EXPECT_EQ(cv::norm(decoded, fresh.bgr, cv::NORM_INF), 0.0);
 }

@@ -50,15 +50,18 @@ struct FlsImageConfig {
   double display_max_db = -25.0;          // [dB] maps to 254
   bool speckle = true;
   std::string colormap = "copper";  // copper | bone | hot | jet | viridis | gray
-  int png_compression = 1;          // [0-9]
+  int png_compression = 1;          // [0-3] ISA-L deflate level (0 fastest, 3 smallest)
   uint64_t seed = 1;
 };
 
 // The picture is colour-mapped: `indexed` holds palette indices (0 = outside the
 // fan, 1..254 = echo level from display_min_db to display_max_db, 255 =
 // overlay ink), the PNG is a palette PNG of it (colour type 3).
+// Reuse one FlsImage across frames: render() then allocates nothing once warm.
 struct FlsImage {
+  cv::Mat db;       // CV_32F echo intensities [dB], rows = range bins, cols = beams
   cv::Mat polar;    // CV_8U echo levels 1..254, rows = range bins (row 0 nearest), cols = beams
+                    // (a view into a copy with a one-sample zero border, the remap's source)
   cv::Mat indexed;  // CV_8U fan picture, palette indices
   cv::Mat bgr;      // CV_8UC3 fan picture (filled when render(..., want_bgr))
   std::vector<uint8_t> png;  // encoded picture (empty when not encoded)
@@ -66,7 +69,10 @@ struct FlsImage {
   double apex_x_px = 0.0, apex_y_px = 0.0;
 };
 
-// A palette PNG (colour type 3, 8 bit, no filter) of an 8-bit index image; palette in BGR.
+// A palette PNG (colour type 3, 8 bit, filter None) of an 8-bit index image, palette in
+// BGR, deflated with ISA-L at `level` in [0, 3]; into `out` (its capacity is reused).
+void encode_png_palette(const cv::Mat& indexed, const std::array<cv::Vec3b, 256>& palette_bgr,
+                        int level, std::vector<uint8_t>& out);
 std::vector<uint8_t> encode_png_palette(const cv::Mat& indexed,
                                         const std::array<cv::Vec3b, 256>& palette_bgr,
                                         int level = 1);
@@ -90,7 +96,11 @@ class FlsImager {
   FlsImageConfig cfg_;
   std::array<std::vector<Line>, kFlsBeams> lines_;
   std::array<std::vector<double>, kFlsBeams> weight_db_;
-  cv::Mat map_x_, map_y_, map_fx_, map_fy_, overlay_mask_;
+  // Remap of the zero-bordered polar image (fixed point); outside the fan the maps point
+  // at the zero corner. Only the bands (row strips cropped to the fan) are remapped.
+  cv::Mat map_fx_, map_fy_;
+  std::vector<cv::Rect> bands_;
+  std::vector<cv::Point> overlay_px_;  // the static overlay's pixels (rings, edges, labels)
   std::array<cv::Vec3b, 256> palette_{};
   cv::Mat palette_lut_;  // 256 x 1 CV_8UC3
   double m_per_px_ = 0.0, apex_x_ = 0.0, apex_y_ = 0.0;
