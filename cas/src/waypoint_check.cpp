@@ -1,6 +1,7 @@
 #include "auvsil/cas/waypoint_check.hpp"
 
 #include <cmath>
+#include <iomanip>
 #include <numbers>
 #include <sstream>
 
@@ -28,6 +29,7 @@ bool UnreachableWaypointCheck::update(const GuidanceInput& g, const VehicleState
     have_bearing_ = true;
   }
   std::ostringstream os;
+  os << std::fixed << std::setprecision(1);
   if (std::abs(winding_rad_) >= winding_turns * 2.0 * std::numbers::pi) {
     os << "waypoint " << index_ << " unreachable: inside an obstacle (edge follower went "
        << std::abs(winding_rad_) / (2.0 * std::numbers::pi) << " turns round it)";

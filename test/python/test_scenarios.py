@@ -116,3 +116,20 @@ def test_varying_ice_edge_follows_at_the_lowest_measured_ice():
     # ice measured so far (thesis 10.3, 10.4).
     np.testing.assert_allclose(st.min_depth_m[ef] - st.ice_depth_m[ef], 15.0, atol=0.05)
     assert_plots(out)
+
+
+def test_waypoint_inside_the_obstacle_is_skipped_and_the_mission_goes_on():
+    out, m, log = run("waypoint_in_obstacle")
+    assert_safe_and_complete(m)
+    assert m["skipped_waypoints"] == [0]
+    assert m["final_waypoint_index"] == 1
+    st = log["CAS_STATUS"]
+    assert (st.skipped_waypoint == 0).any()
+    reasons = {str(r) for r in st.reason}
+    assert any("waypoint 0 unreachable: inside an obstacle" in r for r in reasons), reasons
+    # gnc moved on while the vehicle was still beside the block (rejoined beyond it), not by
+    # reaching the waypoint's circle of acceptance.
+    g = log["GUIDANCE"]
+    first = np.flatnonzero(g.waypoint_index == 1)[0]
+    assert g.distance_to_waypoint_m[first - 1] > 50.0
+    assert_plots(out)
