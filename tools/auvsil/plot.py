@@ -220,8 +220,23 @@ def plot_top(rd: RunData, path: Path):
         xs = np.concatenate([rd.e, rd.waypoints[:, 1]])
         ys = np.concatenate([rd.n, rd.waypoints[:, 0]])
         pad = max(20.0, 0.08 * max(np.ptp(xs), np.ptp(ys)))
-        ax.set_xlim(xs.min() - pad, xs.max() + pad)
-        ax.set_ylim(ys.min() - pad, ys.max() + pad)
+        x0, x1 = xs.min() - pad, xs.max() + pad
+        y0, y1 = ys.min() - pad, ys.max() + pad
+        # A route along one axis: widen the other to show the terrain beside it (at least
+        # 60 % of the long side), and size the figure to the map so that no space is wasted.
+        wx, wy = x1 - x0, y1 - y0
+        if wx < 0.6 * wy:
+            cx, wx = 0.5 * (x0 + x1), 0.6 * wy
+            x0, x1 = cx - wx / 2, cx + wx / 2
+        elif wy < 0.6 * wx:
+            cy, wy = 0.5 * (y0 + y1), 0.6 * wx
+            y0, y1 = cy - wy / 2, cy + wy / 2
+        ax.set_xlim(x0, x1)
+        ax.set_ylim(y0, y1)
+        if wx <= wy:
+            fig.set_size_inches(8.0 * wx / wy + 2.5, 8.0)
+        else:
+            fig.set_size_inches(10.5, 9.0 * wy / wx + 1.0)
     ax.set_title(f"{_title(rd)}: top view")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
