@@ -65,7 +65,13 @@ double ClearanceModel::axis_distance(const world::World& w, const Eigen::Vector3
   // search radius) or 20 m away (sampling error ~ s^2 / 8 D about 2 cm) they
   // suffice; otherwise kHullPoints samples and a golden-section refinement between the best
   // sample's neighbours (exact for planar surfaces, where the minimum is at an end).
-  auto f = [&](double s) { return w.least_distance(a + s * (b - a)).distance_m; };
+  // Each query starts from the previous one's closest point (the same result, faster).
+  Eigen::Vector3d near = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  auto f = [&](double s) {
+    const world::Distance d = w.least_distance(a + s * (b - a), near);
+    if (d.kind != world::HitKind::kNone) near = d.closest_ned;
+    return d.distance_m;
+  };
   const double len = (b - a).norm();
   const double f0 = f(0.0), fm = f(0.5), f1 = f(1.0);
   double best = std::min({f0, fm, f1});

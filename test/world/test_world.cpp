@@ -363,3 +363,65 @@ TEST(World, SegmentDistanceFindsTheClosestPointOfTheHullAxis) {
     best = std::min(best, r.least_distance(Vector3d(190 + 20 * t, 200, 50)).distance_m);
   EXPECT_NEAR(s.distance_m, best, 2e-4);
 }
+
+// The least-distance search prunes patches with min/max-pyramid and prism bounds and
+// tests them best first; it must still find what a dense sampling of the surface finds.
+// Rugged terrain (strongly twisted patches), points near (small search square) and far
+// above it (the pyramid's best-first path).
+TEST(World, LeastDistancePrunedSearchMatchesDenseSampling) {
+  const auto rugged = [](double n, double e) {
+    return bumpy_elev(n, e) + 8.0 * std::sin(0.9 * n) * std::cos(0.7 * e);
+  };
+  for (const double cell : {10.0, 2.0}) {
+    const World w(sample(static_cast<int>(400.0 / cell), cell, rugged));
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> pos(120.0, 280.0), alt(0.5, 60.0);
+    for (int k = 0; k < 12; ++k) {
+      const double n = pos(rng), e = pos(rng);
+      const Vector3d p(n, e, w.bottom_depth_m(n, e) - alt(rng));
+      const auto d = w.least_distance(p);
+      ASSERT_EQ(d.kind, HitKind::kBottom);
+      double best = 1e9;
+      const double r = d.distance_m + 1.0;
+      for (double sn = n - r; sn <= n + r; sn += 0.25)
+        for (double se = e - r; se <= e + r; se += 0.25)
+          best = std::min(best, (Vector3d(sn, se, w.bottom_depth_m(sn, se)) - p).norm());
+      // Never farther than a surface sample; and not nearer than the surface: the
+      // closest point lies on it at that distance.
+      EXPECT_LE(d.distance_m, best + 1e-9) << "cell " << cell << " point " << p.transpose();
+      EXPECT_NEAR((d.closest_ned - p).norm(), d.distance_m, 1e-9);
+      EXPECT_NEAR(d.closest_ned.z(), w.bottom_depth_m(d.closest_ned.x(), d.closest_ned.y()), 1e-9);
+    }
+  }
+}
+
+// A hint (the closest point of an earlier query) only changes the order of the search.
+TEST(World, LeastDistanceHintDoesNotChangeTheResult) {
+  AscGrid bottom = sample(40, 10.0, bumpy_elev);
+  AscGrid ice = sample(
+      40, 10.0, [](double n, double e) { return -(35.0 + 10.0 * std::sin(0.05 * n + 0.03 * e)); });
+  for (int r = 0; r < ice.nrows; ++r)
+    for (int c = 14; c < 18; ++c) ice.data[static_cast<size_t>(r) * ice.ncols + c] = std::nan("");
+  for (const Interpolation interp : {Interpolation::kBilinear, Interpolation::kNearest}) {
+    WorldOptions o;
+    o.interpolation = interp;
+    const World w(bottom, ice, o);
+    std::mt19937_64 rng(17);
+    std::uniform_real_distribution<double> pos(-20.0, 410.0), dep(30.0, 110.0), off(-8.0, 8.0);
+    Vector3d near = Vector3d::Constant(std::nan(""));
+    for (int k = 0; k < 300; ++k) {
+      const Vector3d p(pos(rng), pos(rng), dep(rng));
+      const auto plain = w.least_distance(p);
+      // The previous query's closest point (unrelated), and one close to this answer.
+      const Vector3d close = plain.closest_ned + Vector3d(off(rng), off(rng), 0.0);
+      for (const Vector3d& h : {near, close}) {
+        const auto hinted = w.least_distance(p, h);
+        EXPECT_EQ(hinted.kind, plain.kind);
+        EXPECT_NEAR(hinted.distance_m, plain.distance_m,
+                    1e-12 * (1.0 + std::fabs(plain.distance_m)))
+            << k;
+      }
+      near = plain.closest_ned;
+    }
+  }
+}

@@ -113,16 +113,24 @@ class Heightfield {
     r.dh = zsign_ * d[2];
     r.inv_dn = r.dn != 0.0 ? 1.0 / r.dn : kInf;
     r.inv_de = r.de != 0.0 ? 1.0 / r.de : kInf;
-    r.sn = r.dn > 0 ? 1 : (r.dn < 0 ? -1 : 0);
-    r.se = r.de > 0 ? 1 : (r.de < 0 ? -1 : 0);
+    r.x0 = (r.on - pn0_) * inv_h_;
+    r.y0 = (r.oe - pe0_) * inv_h_;
+    r.du = r.dn * inv_h_;
+    r.dv = r.de * inv_h_;
+    r.duv = r.du * r.dv;
+    r.sn = (r.dn > 0) - (r.dn < 0);
+    r.se = (r.de > 0) - (r.de < 0);
     Hit hit;
     // The ray's interval inside the lattice rectangle (slab method).
     double t_in = 0.0, t_out = tmax;
     const double n_lo = pn0_, n_hi = pn0_ + py_ * h_, e_lo = pe0_, e_hi = pe0_ + px_ * h_;
-    bool crosses = slab(r.on, r.dn, r.inv_dn, n_lo, n_hi, t_in, t_out) &&
-                   slab(r.oe, r.de, r.inv_de, e_lo, e_hi, t_in, t_out);
+    const double n1 = r.on + tmax * r.dn, e1 = r.oe + tmax * r.de;
     bool found = false;
-    if (!crosses) {
+    if (r.on > n_lo && r.on < n_hi && r.oe > e_lo && r.oe < e_hi && n1 > n_lo && n1 < n_hi &&
+        e1 > e_lo && e1 < e_hi) {
+      found = inside(r, 0.0, tmax, hit);  // the common case: both ends inside the lattice
+    } else if (!(slab(r.on, r.dn, r.inv_dn, n_lo, n_hi, t_in, t_out) &&
+                 slab(r.oe, r.de, r.inv_de, e_lo, e_hi, t_in, t_out))) {
       found = outside(r, 0.0, tmax, hit);
     } else {
       if (t_in > 0.0) found = outside(r, 0.0, t_in, hit);
@@ -135,13 +143,18 @@ class Heightfield {
       normal = Eigen::Vector3d(-r.sn, 0.0, 0.0);
     else if (hit.wall_axis == 1)
       normal = Eigen::Vector3d(0.0, -r.se, 0.0);
-    else
-      normal = Eigen::Vector3d(-hit.dHdn, -hit.dHde, zsign_).normalized();
+    else {
+      const double k = 1.0 / std::sqrt(hit.dHdn * hit.dHdn + hit.dHde * hit.dHde + 1.0);
+      normal = Eigen::Vector3d(-hit.dHdn * k, -hit.dHde * k, zsign_ * k);
+    }
     return true;
   }
 
   // Least distance from (n, e, z) to this solid; negative inside (vertical penetration).
-  Distance distance(const Eigen::Vector3d& p, double max_search_m) const {
+  // near: a surface point of an earlier query close by (or null); its patch is
+  // tested first, which tightens the search (the result does not depend on it).
+  Distance distance(const Eigen::Vector3d& p, double max_search_m,
+                    const Eigen::Vector3d* near = nullptr) const {
     Distance best;
     const double ph = zsign_ * p.z();
     const double hc = value(p.x(), p.y());
@@ -159,35 +172,55 @@ class Heightfield {
       have = true;
     }
     const double x = (p.x() - pn0_) * inv_h_, y = (p.y() - pe0_) * inv_h_;
-    const double r = best_d * inv_h_;
+    Nearest nb{best_d, best_q, have};
+    int skip_i = -1, skip_j = -1;
+    if (near && near->allFinite()) {
+      const double hx = (near->x() - pn0_) * inv_h_, hy = (near->y() - pe0_) * inv_h_;
+      const int hi = std::clamp(ifloor(hx), 0, py_ - 1), hj = std::clamp(ifloor(hy), 0, px_ - 1);
+      double c0, c1, c2, c3;
+      const double st[2] = {hx - hi, hy - hj};
+      const double du = h_ * std::max({0.0, hi - x, x - (hi + 1)});
+      const double dv = h_ * std::max({0.0, hj - y, y - (hj + 1)});
+      const size_t k0 = static_cast<size_t>(hi) * px_ + hj;
+      const double dz = std::max({0.0, ph - pyr_[k0], pyr_min_[k0] - ph});
+      if (du * du + dv * dv + dz * dz < nb.d * nb.d && patch_inside(hi, hj, c0, c1, c2, c3) &&
+          (nearest_ || prism_bound2(c0, c1, c2, c3, x - hi, y - hj, ph) < nb.d * nb.d)) {
+        evaluate(hi, hj, c0, c1, c2, c3, x - hi, y - hj, ph, nb, st);
+        skip_i = hi;
+        skip_j = hj;
+      }
+    }
+    // Every patch outside the square of half-size nb.d is farther than nb.d.
+    const double r = nb.d * inv_h_;
     const int i_lo = ifloor((x - r)), i_hi = ifloor((x + r));
     const int j_lo = ifloor((y - r)), j_hi = ifloor((y + r));
-    const double pu_all = x, pv_all = y;
-    for (int i = i_lo; i <= i_hi; ++i) {
-      for (int j = j_lo; j <= j_hi; ++j) {
-        double c0, c1, c2, c3;
-        if (!patch(i, j, c0, c1, c2, c3)) continue;
-        // Lower bound: horizontal distance to the patch and height above its maximum.
-        const double pu = pu_all - i, pv = pv_all - j;  // point in patch units
-        const double du = h_ * std::max({0.0, -pu, pu - 1.0}),
-                     dv = h_ * std::max({0.0, -pv, pv - 1.0});
-        const double hmax = std::max({c0, c0 + c1, c0 + c2, c0 + c1 + c2 + c3});
-        const double dz = std::max(0.0, ph - hmax);
-        if (du * du + dv * dv + dz * dz >= best_d * best_d) continue;
-        double u, v, hq;
-        double d = patch_distance(c0, c1, c2, c3, pu, pv, ph, u, v, hq);
-        if (!nearest_ && (has_nan_ || !extend_)) {
-          // Where the surface ends (NODATA, or the step to a constant outside) the
-          // patch's column has a vertical wall: the nearest point may lie on it.
-          wall_distance(i, j, c0, c1, c2, c3, pu, pv, ph, d, u, v, hq);
-        }
-        if (d < best_d) {
-          best_d = d;
-          best_q = Eigen::Vector3d(pn0_ + (i + u) * h_, pe0_ + (j + v) * h_, hq);
-          have = true;
+    // Patches in the lattice: best first over the min/max pyramid.
+    if (i_hi >= 0 && i_lo < py_ && j_hi >= 0 && j_lo < px_)
+      search_lattice(x, y, ph, nb, skip_i, skip_j);
+    // Patches outside the lattice (the outside rule), plainly: the bound from the coefficients.
+    if (i_lo < 0 || i_hi >= py_ || j_lo < 0 || j_hi >= px_) {
+      for (int i = i_lo; i <= i_hi; ++i) {
+        const bool row_in = i >= 0 && i < py_;
+        for (int j = j_lo; j <= j_hi; ++j) {
+          if (row_in && j >= 0 && j < px_) {
+            j = px_ - 1;  // skip the lattice row (searched above)
+            continue;
+          }
+          double c0, c1, c2, c3;
+          if (!patch(i, j, c0, c1, c2, c3)) continue;
+          const double pu = x - i, pv = y - j;
+          const double du = h_ * std::max({0.0, -pu, pu - 1.0}),
+                       dv = h_ * std::max({0.0, -pv, pv - 1.0});
+          const double hmax = std::max({c0, c0 + c1, c0 + c2, c0 + c1 + c2 + c3});
+          const double dz = std::max(0.0, ph - hmax);
+          if (du * du + dv * dv + dz * dz >= nb.d * nb.d) continue;
+          evaluate(i, j, c0, c1, c2, c3, pu, pv, ph, nb);
         }
       }
     }
+    best_d = nb.d;
+    best_q = nb.q;
+    have = nb.have;
     if (!have) return best;
     best.distance_m = best_d;
     best.closest_ned = Eigen::Vector3d(best_q.x(), best_q.y(), zsign_ * best_q.z());
@@ -195,8 +228,224 @@ class Heightfield {
   }
 
  private:
+  // The nearest surface point found so far: distance d, point q = (north, east, h).
+  struct Nearest {
+    double d;
+    Eigen::Vector3d q;  // (north, east, h)
+    bool have;
+  };
+
+  // Distance to patch (i, j) (and to its walls where the surface ends); updates nb.
+  void evaluate(int i, int j, double c0, double c1, double c2, double c3, double pu, double pv,
+                double ph, Nearest& nb, const double* start = nullptr) const {
+    double u, v, hq;
+    double d = patch_distance(c0, c1, c2, c3, pu, pv, ph, u, v, hq, start);
+    if (!nearest_ && (has_nan_ || !extend_)) {
+      // Where the surface ends (NODATA, or the step to a constant outside) the
+      // patch's column has a vertical wall: the nearest point may lie on it.
+      wall_distance(i, j, c0, c1, c2, c3, pu, pv, ph, d, u, v, hq);
+    }
+    if (d < nb.d) {
+      nb.d = d;
+      nb.q = Eigen::Vector3d(pn0_ + (i + u) * h_, pe0_ + (j + v) * h_, hq);
+      nb.have = true;
+    }
+  }
+
+  // Lower bound on the distance from (x, y in patch units, ph) to anything in the
+  // block (level, bi, bj): its rectangle and its height range [lo, hi]
+  // (lo = -inf where walls may go down).
+  double block_bound2(int level, int bi, int bj, double x, double y, double ph) const {
+    const Level& L = levels_[level];
+    const size_t k = L.offset + static_cast<size_t>(bi) * L.nx + bj;
+    const double hi = pyr_[k], lo = pyr_min_[k];
+    const double s = static_cast<double>(1 << level);
+    const double i0 = bi * s, j0 = bj * s;
+    const double du = std::max({0.0, i0 - x, x - std::min(i0 + s, static_cast<double>(py_))});
+    const double dv = std::max({0.0, j0 - y, y - std::min(j0 + s, static_cast<double>(px_))});
+    const double dz = std::max({0.0, ph - hi, lo - ph});
+    return h_ * h_ * (du * du + dv * dv) + dz * dz;
+  }
+
+  // Best-first search of the lattice's patches: blocks in order of their lower
+  // bound, stopping when the bound reaches the best distance so far. The result
+  // is that of testing every patch (a pruned patch cannot be nearer).
+  void search_lattice(double x, double y, double ph, Nearest& nb, int skip_i, int skip_j) const {
+    struct Node {
+      double b2;
+      int level, bi, bj;
+    };
+    constexpr int kCap = 256;
+    std::array<Node, kCap> heap;
+    int n = 0;
+    auto later = [](const Node& a, const Node& b) { return a.b2 > b.b2; };
+    auto push = [&](int level, int bi, int bj) {
+      double b2 = block_bound2(level, bi, bj, x, y, ph);
+      if (b2 >= nb.d * nb.d) return;
+      if (level == 0 && !nearest_) {  // a patch: the tighter prism bound
+        double c0, c1, c2, c3;
+        if (!patch_inside(bi, bj, c0, c1, c2, c3)) return;
+        b2 = std::max(b2, prism_bound2(c0, c1, c2, c3, x - bi, y - bj, ph));
+        if (b2 >= nb.d * nb.d) return;
+      }
+      if (n == kCap) {  // full (never in practice): search this block now
+        search_block(level, bi, bj, x, y, ph, nb);
+        return;
+      }
+      heap[n++] = {b2, level, bi, bj};
+      std::push_heap(heap.begin(), heap.begin() + n, later);
+    };
+    const double r = nb.d * inv_h_;
+    {
+      // A small square: scan its patches, then test them in order of their bound.
+      const int i0 = std::max(ifloor(x - r), 0), i1 = std::min(ifloor(x + r), py_ - 1);
+      const int j0 = std::max(ifloor(y - r), 0), j1 = std::min(ifloor(y + r), px_ - 1);
+      constexpr int kSmall = 64;
+      if ((i1 - i0 + 1) * (j1 - j0 + 1) <= kSmall) {
+        struct Cand {
+          double b2;
+          int i, j;
+        };
+        std::array<Cand, kSmall> cand;
+        int nc = 0;
+        const double d2 = nb.d * nb.d;
+        auto test = [&](int i, int j) {
+          const double du = h_ * std::max({0.0, i - x, x - (i + 1)});
+          const double dv = h_ * std::max({0.0, j - y, y - (j + 1)});
+          const size_t k0 = static_cast<size_t>(i) * px_ + j;
+          const double dz = std::max({0.0, ph - pyr_[k0], pyr_min_[k0] - ph});
+          const double b2 = du * du + dv * dv + dz * dz;
+          if (b2 >= d2 || (i == skip_i && j == skip_j)) return;
+          int k = nc++;  // insertion sort by bound
+          for (; k > 0 && cand[k - 1].b2 > b2; --k) cand[k] = cand[k - 1];
+          cand[k] = {b2, i, j};
+        };
+        if (levels_.size() < 2) {
+          for (int i = i0; i <= i1; ++i)
+            for (int j = j0; j <= j1; ++j) test(i, j);
+        } else {  // 2 x 2 blocks first
+          for (int bi = i0 >> 1; bi <= i1 >> 1; ++bi)
+            for (int bj = j0 >> 1; bj <= j1 >> 1; ++bj) {
+              if (block_bound2(1, bi, bj, x, y, ph) >= d2) continue;
+              for (int i = std::max(2 * bi, i0); i <= std::min(2 * bi + 1, i1); ++i)
+                for (int j = std::max(2 * bj, j0); j <= std::min(2 * bj + 1, j1); ++j) test(i, j);
+            }
+        }
+        for (int k = 0; k < nc && cand[k].b2 < nb.d * nb.d; ++k) {
+          const int i = cand[k].i, j = cand[k].j;
+          double c0, c1, c2, c3;
+          if (!patch_inside(i, j, c0, c1, c2, c3)) continue;
+          if (!nearest_ && prism_bound2(c0, c1, c2, c3, x - i, y - j, ph) >= nb.d * nb.d) continue;
+          evaluate(i, j, c0, c1, c2, c3, x - i, y - j, ph, nb);
+        }
+        return;
+      }
+    }
+    // Start at the level where the search square spans at most 2 x 2 blocks.
+    int level = 0;
+    const int top = static_cast<int>(levels_.size()) - 1;
+    while (level < top && static_cast<double>(1 << level) < 2.0 * r) ++level;
+    const Level& L = levels_[level];
+    const int shift = level;
+    const int bi0 = std::clamp(ifloor(x - r), 0, py_ - 1) >> shift,
+              bi1 = std::clamp(ifloor(x + r), 0, py_ - 1) >> shift;
+    const int bj0 = std::clamp(ifloor(y - r), 0, px_ - 1) >> shift,
+              bj1 = std::clamp(ifloor(y + r), 0, px_ - 1) >> shift;
+    for (int bi = bi0; bi <= std::min(bi1, L.ny - 1); ++bi)
+      for (int bj = bj0; bj <= std::min(bj1, L.nx - 1); ++bj) push(level, bi, bj);
+    while (n > 0) {
+      std::pop_heap(heap.begin(), heap.begin() + n, later);
+      const Node nd = heap[--n];
+      if (nd.b2 >= nb.d * nb.d) break;  // every other bound is larger
+      if (nd.level == 0) {
+        double c0, c1, c2, c3;
+        if ((nd.bi != skip_i || nd.bj != skip_j) && patch_inside(nd.bi, nd.bj, c0, c1, c2, c3))
+          evaluate(nd.bi, nd.bj, c0, c1, c2, c3, x - nd.bi, y - nd.bj, ph, nb);
+        continue;
+      }
+      const Level& C = levels_[nd.level - 1];
+      for (int ci = 2 * nd.bi; ci <= std::min(2 * nd.bi + 1, C.ny - 1); ++ci)
+        for (int cj = 2 * nd.bj; cj <= std::min(2 * nd.bj + 1, C.nx - 1); ++cj)
+          push(nd.level - 1, ci, cj);
+    }
+  }
+
+  // Lower bound (squared, shrunk by a relative 4e-9 against rounding) on the
+  // distance from (pu, pv in patch units, ph) to a bilinear patch and its walls:
+  // the distance to the prism under the upper bounding plane
+  // P = c0 + c1 u + c2 v + c3 (u + v) / 2 + max(0, -c3) / 2 >= H, since
+  // (u + v - 1) / 2 <= uv <= (u + v) / 2 on the patch. The nearest point of a
+  // convex polyhedron lies on a face whose half-space the point violates.
+  double prism_bound2(double c0, double c1, double c2, double c3, double pu, double pv,
+                      double ph) const {
+    const double p0 = c0 + 0.5 * std::max(0.0, -c3);
+    const double gx = (c1 + 0.5 * c3) * inv_h_, gy = (c2 + 0.5 * c3) * inv_h_;  // slopes
+    const double X = pu * h_, Y = pv * h_, hs = h_;
+    const double above = ph - (p0 + gx * X + gy * Y);
+    double best2 = kInf;
+    // 2D distance^2 from (a, z) to {0 <= a' <= len, z' <= z0 + g a'} (a side face).
+    auto side2 = [](double a, double z, double z0, double g, double len) {
+      if (a >= 0.0 && a <= len && z <= z0 + g * a) return 0.0;
+      const double t = std::clamp((a + g * (z - z0)) / (len * (1.0 + g * g)), 0.0, 1.0);
+      const double sa = t * len, sz = z0 + g * sa;
+      double d2 = (a - sa) * (a - sa) + (z - sz) * (z - sz);
+      for (const double e : {0.0, len}) {  // the vertical rays below the ends
+        const double ze = std::min(z, z0 + g * e);
+        d2 = std::min(d2, (a - e) * (a - e) + (z - ze) * (z - ze));
+      }
+      return d2;
+    };
+    if (above > 0.0) {  // the top face
+      const double k = above / (1.0 + gx * gx + gy * gy);
+      const double fx = X + k * gx, fy = Y + k * gy;  // foot on the plane
+      if (fx >= 0.0 && fx <= hs && fy >= 0.0 && fy <= hs) {
+        best2 = above * k;
+      } else {
+        // Along an edge the top is a line; the least distance to it, clamped.
+        if (fx < 0.0 || fx > hs) {
+          const double xe = fx < 0.0 ? 0.0 : hs, z0 = p0 + gx * xe;
+          const double ye = std::clamp((Y + gy * (ph - z0)) / (1.0 + gy * gy), 0.0, hs);
+          const double dz = z0 + gy * ye - ph;
+          best2 = std::min(best2, (xe - X) * (xe - X) + (ye - Y) * (ye - Y) + dz * dz);
+        }
+        if (fy < 0.0 || fy > hs) {
+          const double ye = fy < 0.0 ? 0.0 : hs, z0 = p0 + gy * ye;
+          const double xe = std::clamp((X + gx * (ph - z0)) / (1.0 + gx * gx), 0.0, hs);
+          const double dz = z0 + gx * xe - ph;
+          best2 = std::min(best2, (xe - X) * (xe - X) + (ye - Y) * (ye - Y) + dz * dz);
+        }
+      }
+    }
+    if (X < 0.0 || X > hs) {
+      const double xe = X < 0.0 ? 0.0 : hs;
+      best2 = std::min(best2, (X - xe) * (X - xe) + side2(Y, ph, p0 + gx * xe, gy, hs));
+    }
+    if (Y < 0.0 || Y > hs) {
+      const double ye = Y < 0.0 ? 0.0 : hs;
+      best2 = std::min(best2, (Y - ye) * (Y - ye) + side2(X, ph, p0 + gy * ye, gx, hs));
+    }
+    if (!(best2 < kInf)) return 0.0;  // inside the prism
+    return best2 * (1.0 - 4e-9);
+  }
+
+  // Depth-first search of one block (the heap's overflow path).
+  void search_block(int level, int bi, int bj, double x, double y, double ph, Nearest& nb) const {
+    if (block_bound2(level, bi, bj, x, y, ph) >= nb.d * nb.d) return;
+    if (level == 0) {
+      double c0, c1, c2, c3;
+      if (patch_inside(bi, bj, c0, c1, c2, c3))
+        evaluate(bi, bj, c0, c1, c2, c3, x - bi, y - bj, ph, nb);
+      return;
+    }
+    const Level& C = levels_[level - 1];
+    for (int ci = 2 * bi; ci <= std::min(2 * bi + 1, C.ny - 1); ++ci)
+      for (int cj = 2 * bj; cj <= std::min(2 * bj + 1, C.nx - 1); ++cj)
+        search_block(level - 1, ci, cj, x, y, ph, nb);
+  }
+
   struct Ray {
     double on, oe, oh, dn, de, dh, inv_dn, inv_de;
+    double x0, y0, du, dv, duv;  // origin and direction in patch units; du dv
     int sn, se;
   };
   struct Hit {
@@ -240,14 +489,33 @@ class Heightfield {
                              : -kInf;
         pyr_[static_cast<size_t>(i) * px_ + j] = round_up(m);
       }
+    // Per-patch minima (rounded down) for the distance bounds: +inf without a
+    // surface, -inf where a wall may go down (nearest columns, open edges).
+    pyr_min_.assign(pyr_.size(), std::numeric_limits<float>::infinity());
+    const bool walls = !nearest_ && (has_nan_ || !extend_);
+    for (int i = 0; i < py_; ++i)
+      for (int j = 0; j < px_; ++j) {
+        double c0, c1, c2, c3;
+        double m = kInf;
+        if (patch(i, j, c0, c1, c2, c3)) {
+          m = std::min({c0, c0 + c1, c0 + c2, c0 + c1 + c2 + c3});
+          if (nearest_ || (walls && (open_edge(i, j, -1, 0) || open_edge(i, j, 1, 0) ||
+                                     open_edge(i, j, 0, -1) || open_edge(i, j, 0, 1))))
+            m = -kInf;
+        }
+        pyr_min_[static_cast<size_t>(i) * px_ + j] = -round_up(-m);
+      }
     while (dy > 1 || dx > 1) {
       const int ny = (dy + 1) / 2, nx = (dx + 1) / 2;
       const size_t lo = levels_.back().offset, off = pyr_.size();
       pyr_.resize(off + static_cast<size_t>(ny) * nx, -std::numeric_limits<float>::infinity());
+      pyr_min_.resize(pyr_.size(), std::numeric_limits<float>::infinity());
       for (int i = 0; i < dy; ++i)
         for (int j = 0; j < dx; ++j) {
-          float& m = pyr_[off + static_cast<size_t>(i / 2) * nx + j / 2];
-          m = std::max(m, pyr_[lo + static_cast<size_t>(i) * dx + j]);
+          const size_t up = off + static_cast<size_t>(i / 2) * nx + j / 2,
+                       dn = lo + static_cast<size_t>(i) * dx + j;
+          pyr_[up] = std::max(pyr_[up], pyr_[dn]);
+          pyr_min_[up] = std::min(pyr_min_[up], pyr_min_[dn]);
         }
       levels_.push_back({ny, nx, off});
       dy = ny;
@@ -290,15 +558,31 @@ class Heightfield {
 
   bool patch_hit_c(const Ray& r, int i, int j, double c0, double c1, double c2, double c3,
                    double ta, double tb, int entry_axis, Hit& hit) const {
-    const double ua = (r.on + ta * r.dn - pn0_) * inv_h_ - i,
-                 va = (r.oe + ta * r.de - pe0_) * inv_h_ - j;
-    const double du = r.dn * inv_h_, dv = r.de * inv_h_;
+    const Quad q = quad(r, i, j, c0, c1, c2, c3, ta);
+    return solve(r, q, c1, c2, c3, ta, tb - ta, entry_axis, hit);
+  }
+
+  // Along the ray in patch (i, j), from t = ta: the ray's height minus the
+  // surface's, f(s) = c + b s + a s^2 with s = t - ta (thesis 4.3, exact).
+  struct Quad {
+    double ua, va, c, b, a;  // (ua, va): the ray at ta in patch units
+  };
+  static Quad quad(const Ray& r, int i, int j, double c0, double c1, double c2, double c3,
+                   double ta) {
+    Quad q;
+    q.ua = r.x0 + ta * r.du - i;
+    q.va = r.y0 + ta * r.dv - j;
     const double ha = r.oh + ta * r.dh;
-    // f(s) = h(s) - H(s) = c + b s + a s^2, s = t - ta.
-    const double c = ha - (c0 + c1 * ua + c2 * va + c3 * ua * va);
-    const double b = r.dh - (c1 * du + c2 * dv + c3 * (ua * dv + va * du));
-    const double a = -c3 * du * dv;
-    const double len = tb - ta;
+    q.c = ha - (c0 + c1 * q.ua + c2 * q.va + c3 * q.ua * q.va);
+    q.b = r.dh - (c1 * r.du + c2 * r.dv + c3 * (q.ua * r.dv + q.va * r.du));
+    q.a = -c3 * r.duv;
+    return q;
+  }
+
+  // The first entry into the solid for s in [0, len]; false when there is none.
+  bool solve(const Ray& r, const Quad& q, double c1, double c2, double c3, double ta, double len,
+             int entry_axis, Hit& hit) const {
+    const double a = q.a, b = q.b, c = q.c;
     double s;
     if (c <= kGrazeTol) {
       s = 0.0;
@@ -319,7 +603,7 @@ class Heightfield {
       hit.wall_axis = -1;
     }
     hit.t = ta + s;
-    const double u = ua + s * du, v = va + s * dv;
+    const double u = q.ua + s * r.du, v = q.va + s * r.dv;
     hit.dHdn = (c1 + c3 * v) * inv_h_;
     hit.dHde = (c2 + c3 * u) * inv_h_;
     return true;
@@ -337,9 +621,8 @@ class Heightfield {
       } else {
         const double q = -0.5 * (b + std::copysign(std::sqrt(disc), b));
         const double r1 = q / a, r2 = q != 0.0 ? c / q : kInf;
-        s = kInf;
-        if (r1 >= 0.0) s = std::min(s, r1);
-        if (r2 >= 0.0) s = std::min(s, r2);
+        const double s1 = r1 >= 0.0 ? r1 : kInf, s2 = r2 >= 0.0 ? r2 : kInf;
+        s = s2 < s1 ? s2 : s1;  // the lesser non-negative root, without branches
         if (!std::isfinite(s)) s = hi;
       }
     }
@@ -407,15 +690,19 @@ class Heightfield {
     return dn <= de ? 0 : 1;
   }
 
-  // Level-0 2D DDA (Amanatides & Woo, incremental crossings) for short rays.
+  // Level-0 2D DDA (Amanatides & Woo, incremental crossings) for short rays:
+  // patches whose maximum lies below the ray are skipped, the others get the
+  // exact test (thesis 4.3).
+  template <bool kNear>
   bool inside_level0(const Ray& r, double ta, double tb, int i, int j, Hit& hit) const {
-    double tmn = r.sn > 0 ? (pn0_ + (i + 1) * h_ - r.on) * r.inv_dn
-                          : (r.sn < 0 ? (pn0_ + i * h_ - r.on) * r.inv_dn : kInf);
-    double tme = r.se > 0 ? (pe0_ + (j + 1) * h_ - r.oe) * r.inv_de
-                          : (r.se < 0 ? (pe0_ + j * h_ - r.oe) * r.inv_de : kInf);
+    const double bn = (pn0_ + (i + (r.sn > 0)) * h_ - r.on) * r.inv_dn;  // next crossings
+    const double be = (pe0_ + (j + (r.se > 0)) * h_ - r.oe) * r.inv_de;
+    double tmn = r.sn ? bn : kInf, tme = r.se ? be : kInf;
     const double dtn = r.sn ? h_ * std::fabs(r.inv_dn) : kInf;
     const double dte = r.se ? h_ * std::fabs(r.inv_de) : kInf;
+    const double* nd = nodes_.data();
     const float* m0 = pyr_.data();
+    const size_t stride = static_cast<size_t>(nx_);
     double t = ta;
     int axis = ta > 0.0 ? entry_axis_at(r, ta) : -1;
     for (int guard = 0; guard < 100'000'000; ++guard) {
@@ -423,10 +710,21 @@ class Heightfield {
       if (tx > tb) tx = tb;
       if (tx < t) tx = t;
       const double hmin = r.dh >= 0.0 ? r.oh + t * r.dh : r.oh + tx * r.dh;
+      // (Patches without a surface have the maximum -inf.)
       if (hmin <= static_cast<double>(m0[static_cast<size_t>(i) * px_ + j]) + kGrazeTol) {
+        const double* p0 = nd + static_cast<size_t>(i) * stride + j;
         double c0, c1, c2, c3;
-        if (patch_inside(i, j, c0, c1, c2, c3) &&
-            patch_hit_c(r, i, j, c0, c1, c2, c3, t, tx, axis, hit))
+        if constexpr (kNear) {
+          c0 = p0[0];
+          c1 = c2 = c3 = 0.0;
+        } else {
+          const double a00 = p0[0], a01 = p0[1], a10 = p0[stride], a11 = p0[stride + 1];
+          c0 = a00;
+          c1 = a10 - a00;
+          c2 = a01 - a00;
+          c3 = a11 - a10 - a01 + a00;
+        }
+        if (solve(r, quad(r, i, j, c0, c1, c2, c3, t), c1, c2, c3, t, tx - t, axis, hit))
           return true;
       }
       if (tx >= tb) return false;
@@ -469,7 +767,9 @@ class Heightfield {
     const double tl = ta + std::min(1e-9, 0.5 * (tb - ta));
     const int i0 = std::clamp(ifloor(((r.on + tl * r.dn - pn0_) * inv_h_)), 0, py_ - 1);
     const int j0 = std::clamp(ifloor(((r.oe + tl * r.de - pe0_) * inv_h_)), 0, px_ - 1);
-    if (lstart == 0) return inside_level0(r, ta, tb, i0, j0, hit);
+    if (lstart == 0)
+      return nearest_ ? inside_level0<true>(r, ta, tb, i0, j0, hit)
+                      : inside_level0<false>(r, ta, tb, i0, j0, hit);
     int lv = lstart;
     int bi = i0 >> lv, bj = j0 >> lv;
     double t = ta;
@@ -602,7 +902,7 @@ class Heightfield {
 
   // Least distance from the point (pu, pv in patch units, ph) to the patch surface.
   double patch_distance(double c0, double c1, double c2, double c3, double pu, double pv, double ph,
-                        double& u, double& v, double& hq) const {
+                        double& u, double& v, double& hq, const double* start = nullptr) const {
     u = std::clamp(pu, 0.0, 1.0);
     v = std::clamp(pv, 0.0, 1.0);
     if (nearest_) {  // a column: top face plus walls, exact
@@ -611,17 +911,19 @@ class Heightfield {
       return std::sqrt(du * du + dv * dv + dz * dz);
     }
     // Projected Newton on |S(u, v) - p|^2, S = (h u, h v, H(u, v)), from two
-    // starts (the projection and the best of the corners and centre); the lesser wins.
+    // starts (the projection and the best of the corners and centre); the lesser
+    // wins. One start suffices where dist2 is provably convex (below).
     const double h2 = h_ * h_;
-    auto dist2 = [&](double uu, double vv) {
-      const double du = h_ * (uu - pu), dv = h_ * (vv - pv),
-                   dz = c0 + c1 * uu + c2 * vv + c3 * uu * vv - ph;
+    auto dist2 = [&](double uu, double vv, double& dz) {
+      const double du = h_ * (uu - pu), dv = h_ * (vv - pv);
+      dz = c0 + c1 * uu + c2 * vv + c3 * uu * vv - ph;
       return du * du + dv * dv + dz * dz;
     };
     auto solve = [&](double& uu, double& vv) {
+      double rz;  // H - ph at (uu, vv)
+      double f0 = dist2(uu, vv, rz);
       for (int it = 0; it < 30; ++it) {
         const double hu = c1 + c3 * vv, hv = c2 + c3 * uu;
-        const double rz = c0 + c1 * uu + c2 * vv + c3 * uu * vv - ph;
         const double gu = h2 * (uu - pu) + hu * rz, gv = h2 * (vv - pv) + hv * rz;
         const double a11 = h2 + hu * hu, a22 = h2 + hv * hv;
         double a12 = hu * hv + rz * c3;
@@ -643,25 +945,76 @@ class Heightfield {
           su = -gu / a11;
         }
         double nu = std::clamp(uu + su, 0.0, 1.0), nv = std::clamp(vv + sv, 0.0, 1.0);
-        // Never go uphill: halve the step until the distance does not grow.
-        const double f0 = dist2(uu, vv);
-        for (int k = 0; k < 20 && dist2(nu, nv) > f0; ++k) {
+        // Never go uphill: halve the step until the distance does not grow. A
+        // step below 1e-9 that does not descend is rounding: converged.
+        double nz;
+        double f1 = dist2(nu, nv, nz);
+        if (f1 > f0 && std::fabs(nu - uu) + std::fabs(nv - vv) < 1e-9) break;
+        int k = 0;
+        for (; k < 20 && f1 > f0; ++k) {
           nu = 0.5 * (nu + uu);
           nv = 0.5 * (nv + vv);
+          if (k < 19) f1 = dist2(nu, nv, nz);
         }
         const double step = std::fabs(nu - uu) + std::fabs(nv - vv);
         uu = nu;
         vv = nv;
-        if (step < 1e-12) break;
+        f0 = k == 20 ? dist2(uu, vv, nz) : f1;
+        rz = nz;
+        if (step < 1e-12 || k == 20) break;  // converged, or no descent: stalled
       }
-      return dist2(uu, vv);
+      return f0;
     };
-    double bu = 0.5, bv = 0.5, bf = dist2(0.5, 0.5);
-    for (const auto& [cu, cv] : {std::pair{0.0, 0.0}, {1.0, 0.0}, {0.0, 1.0}, {1.0, 1.0}}) {
-      const double f = dist2(cu, cv);
-      if (f < bf) bf = f, bu = cu, bv = cv;
+    // dist2 is strictly convex on the patch where the determinant of its Hessian
+    // / 2, [[h^2 + Hu^2, Hu Hv + e], [Hu Hv + e, h^2 + Hv^2]] with e = (H - ph) c3,
+    // h^4 - e^2 + h^2 (Hu^2 + Hv^2) - 2 Hu Hv e, stays positive: bounded below
+    // from the ranges of |Hu|, |Hv| (linear along the patch) and |e|. Then its
+    // one minimum is that of any start ending on a KKT point (the other start
+    // would find it again), and a given start (a nearby query's answer) may serve.
+    const double hlo = std::min({c0, c0 + c1, c0 + c2, c0 + c1 + c2 + c3}),
+                 hhi = std::max({c0, c0 + c1, c0 + c2, c0 + c1 + c2 + c3});
+    const double e = std::max(std::fabs(hlo - ph), std::fabs(hhi - ph)) * std::fabs(c3);
+    auto range = [](double a, double b, double& lo, double& hi) {  // of |x|, x in [a, b]
+      lo = a * b <= 0.0 ? 0.0 : std::min(std::fabs(a), std::fabs(b));
+      hi = std::max(std::fabs(a), std::fabs(b));
+    };
+    double hu_lo, hu_hi, hv_lo, hv_hi;
+    range(c1, c1 + c3, hu_lo, hu_hi);
+    range(c2, c2 + c3, hv_lo, hv_hi);
+    const bool convex =
+        h2 * h2 - e * e + h2 * (hu_lo * hu_lo + hv_lo * hv_lo) - 2.0 * hu_hi * hv_hi * e >
+        0.01 * h2 * h2;
+    auto kkt = [&](double uu, double vv) {
+      const double hu = c1 + c3 * vv, hv = c2 + c3 * uu;
+      const double rz = c0 + c1 * uu + c2 * vv + c3 * uu * vv - ph;
+      const double gu = h2 * (uu - pu) + hu * rz, gv = h2 * (vv - pv) + hv * rz;
+      const double tol = 1e-9 * (h2 + std::fabs(rz) * (std::fabs(hu) + std::fabs(hv)));
+      auto ok = [tol](double w, double g) {
+        return w <= 0.0 ? g >= -tol : (w >= 1.0 ? g <= tol : std::fabs(g) <= tol);
+      };
+      return ok(uu, gu) && ok(vv, gv);
+    };
+    if (convex && start) {
+      double su = std::clamp(start[0], 0.0, 1.0), sv = std::clamp(start[1], 0.0, 1.0);
+      const double fs = solve(su, sv);
+      if (kkt(su, sv)) {
+        u = su;
+        v = sv;
+        hq = c0 + c1 * u + c2 * v + c3 * u * v;
+        return std::sqrt(fs);
+      }
     }
     double f1 = solve(u, v);
+    if (convex && kkt(u, v)) {
+      hq = c0 + c1 * u + c2 * v + c3 * u * v;
+      return std::sqrt(f1);
+    }
+    double dz;
+    double bu = 0.5, bv = 0.5, bf = dist2(0.5, 0.5, dz);
+    for (const auto& [cu, cv] : {std::pair{0.0, 0.0}, {1.0, 0.0}, {0.0, 1.0}, {1.0, 1.0}}) {
+      const double f = dist2(cu, cv, dz);
+      if (f < bf) bf = f, bu = cu, bv = cv;
+    }
     if (const double f2 = solve(bu, bv); f2 < f1) {
       f1 = f2;
       u = bu;
@@ -685,7 +1038,8 @@ class Heightfield {
   };
   static constexpr int kMaxLevels = 31;
   std::vector<Level> levels_;
-  std::vector<float> pyr_;  // block maxima of every level (level 0: per patch)
+  std::vector<float> pyr_;      // block maxima of every level (level 0: per patch)
+  std::vector<float> pyr_min_;  // block minima, same layout (for distance bounds)
   std::array<double, kMaxLevels> block_m_{};
   bool has_nan_ = false;
 };
@@ -784,11 +1138,16 @@ RayHit World::cast_ray(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir
 }
 
 Distance World::least_distance(const Eigen::Vector3d& p) const {
+  return least_distance(p, Eigen::Vector3d::Constant(kNaN));
+}
+
+Distance World::least_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& near_ned) const {
   constexpr double kMaxSearch = 500.0;  // [m] surfaces farther than this are not searched
-  Distance b = bottom_->distance(p, kMaxSearch);
+  const Eigen::Vector3d* near = near_ned.allFinite() ? &near_ned : nullptr;
+  Distance b = bottom_->distance(p, kMaxSearch, near);
   if (std::isfinite(b.distance_m)) b.kind = HitKind::kBottom;
   if (ice_) {
-    Distance i = ice_->distance(p, std::min(kMaxSearch, std::max(b.distance_m, 0.0)));
+    Distance i = ice_->distance(p, std::min(kMaxSearch, std::max(b.distance_m, 0.0)), near);
     if (std::isfinite(i.distance_m) && i.distance_m < b.distance_m) {
       i.kind = HitKind::kIce;
       return i;

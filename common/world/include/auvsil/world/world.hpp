@@ -17,6 +17,8 @@
 // quadratic in the ray parameter, solved in closed form; patches are visited in
 // ray order (2D DDA) with a max-pyramid over blocks of patches that skips
 // empty space. The thesis's fixed 0.1 m marching (table 4.2) is replaced.
+// Least distance searches patches best first (min/max pyramid and a prism
+// bound per patch) and solves only those that can be nearer.
 //
 // The world is immutable after construction; every query is const and
 // thread-safe.
@@ -136,6 +138,9 @@ class World {
 
   // Least distance from a point to either surface (see Distance).
   Distance least_distance(const Eigen::Vector3d& point_ned) const;
+  // The same, given the closest point of an earlier query close by (a hint
+  // that speeds up the search: the result does not depend on it; NaN: none).
+  Distance least_distance(const Eigen::Vector3d& point_ned, const Eigen::Vector3d& near_ned) const;
   // Least distance from the segment a-b to either surface, to tolerance_m
   // (branch and bound on the 1-Lipschitz point distance). For a capsule hull of
   // radius r the clearance is this minus r.
