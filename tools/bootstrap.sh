@@ -61,7 +61,9 @@ fi
 # ---- 3. build -----------------------------------------------------------------
 if [[ $BUILD -eq 1 ]]; then
   export PATH="$ROOT/.venv/bin:$PATH"
-  if [[ ! -f build/$PRESET/build.ninja ]]; then
+  # Configure when there is no build yet or the presets changed (their cache variables apply
+  # only at configure time; CMake itself re-runs when a CMakeLists.txt changes).
+  if [[ ! -f build/$PRESET/build.ninja || CMakePresets.json -nt build/$PRESET/CMakeCache.txt ]]; then
     say "configuring preset $PRESET"
     cmake --preset "$PRESET" >/dev/null
   fi
