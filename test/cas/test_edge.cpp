@@ -88,45 +88,63 @@ TEST(EdgeMeasure, FeedforwardFromSideScanAndLowerFls) {
   EXPECT_DOUBLE_EQ(other.side_range_m, 50.0);
 }
 
+// A starboard edge follower on a long leg north (waypoint 1 at 5 km, leg altitude 20 m).
+void start_on_long_leg(EdgeFollower& ef, GuidanceInput& g, const CasParams& p) {
+  g.waypoint_index = 1;
+  g.leg_end_north_m = 5000;
+  g.altitude_ref_m = 20;
+  ef.start(Side::kStarboard, g, 0.0, p, 2.05);
+}
+
+// The heading loop of the design model, J r_dot = Kp (psi_ref - psi) - (D + Kd) r, moving the
+// vehicle at 2.05 m/s for 0.1 s; optionally the yaw rate saturates at full rudder and lags.
+struct HeadingLoop {
+  double yaw = 0.0, r = 0.0, r_lag = 0.0;
+  bool saturate = false;
+  double lag_s = 0.0;
+  template <class OnStep>
+  void run(const CasParams& p, double psi_ref, VehicleState& s, OnStep on_step) {
+    for (int k = 0; k < 10; ++k) {
+      const double dt = 0.01;
+      r += (p.heading_kp_nm_per_rad * (psi_ref - yaw) -
+            (p.yaw_damping_nms + p.heading_kd_nms_per_rad) * r) /
+           p.yaw_inertia_kgm2 * dt;
+      if (saturate) r = std::clamp(r, -p.max_yaw_rate_radps, p.max_yaw_rate_radps);
+      r_lag += lag_s > 0 ? (r - r_lag) * dt / lag_s : r - r_lag;
+      yaw += r_lag * dt;
+      s.north_m += 2.05 * std::cos(yaw) * dt;
+      s.east_m += 2.05 * std::sin(yaw) * dt;
+      on_step();
+    }
+    s.yaw_rad = math::wrap_pi(yaw);
+  }
+};
+
 // Closed loop along a straight wall to port with the heading loop of the design model.
 TEST(EdgeFollower, ConvergesToTheReferenceDistanceAlongAWall) {
   CasParams p;
   EdgeFollower ef;
   GuidanceInput g;
-  g.waypoint_index = 1;
-  g.leg_end_north_m = 5000;
-  g.altitude_ref_m = 20;
-  ef.start(Side::kStarboard, g, 0.0, p, 2.05);
+  start_on_long_leg(ef, g, p);
   VehicleState s = test::level_state(45);
   const double wall_east = -40.0;  // 40 m to port
-  double yaw = 0.0, r = 0.0, min_d = 1e9;
-  const double J = p.yaw_inertia_kgm2, D = p.yaw_damping_nms, Kp = p.heading_kp_nm_per_rad,
-               Kd = p.heading_kd_nms_per_rad;
-  double psi_ref = 0.0;
+  double min_d = 1e9;
+  HeadingLoop loop;
   for (int i = 1; i <= 4000; ++i) {  // 400 s
     const double t = 0.1 * i;
-    if (i % 1 == 0) {
-      SonarFrame f = test::open_water_frame(static_cast<int64_t>(t * 1e6) - 50'000);
-      const double d = s.east_m - wall_east;
-      f.sss_port = {std::min(50.0, d), static_cast<int8_t>(d < 50 ? 1 : 0)};
-      const SonarMeasurements m = preprocess_sonar(f, s, static_cast<int64_t>(t * 1e6), p);
-      g.cross_track_m = s.east_m;
-      g.along_track_m = s.north_m;
-      psi_ref = ef.step(m, s, yaw, g, kNoIce, t, p);
-      if (t > 150) min_d = std::min(min_d, d);
-    }
-    for (int k = 0; k < 10; ++k) {  // heading loop: J r_dot = Kp (psi_ref - psi) - (D + Kd) r
-      const double dt = 0.01;
-      r += (Kp * (psi_ref - yaw) - (D + Kd) * r) / J * dt;
-      yaw += r * dt;
-      s.north_m += 2.05 * std::cos(yaw) * dt;
-      s.east_m += 2.05 * std::sin(yaw) * dt;
-    }
-    s.yaw_rad = math::wrap_pi(yaw);
+    SonarFrame f = test::open_water_frame(static_cast<int64_t>(t * 1e6) - 50'000);
+    const double d = s.east_m - wall_east;
+    f.sss_port = {std::min(50.0, d), static_cast<int8_t>(d < 50 ? 1 : 0)};
+    const SonarMeasurements m = preprocess_sonar(f, s, static_cast<int64_t>(t * 1e6), p);
+    g.cross_track_m = s.east_m;
+    g.along_track_m = s.north_m;
+    const double psi_ref = ef.step(m, s, loop.yaw, g, kNoIce, t, p);
+    if (t > 150) min_d = std::min(min_d, d);
+    loop.run(p, psi_ref, s, [] {});
   }
   EXPECT_NEAR(s.east_m - wall_east, 20.0, 1.0);
   EXPECT_GT(min_d, 17.0);  // no large overshoot towards the wall
-  EXPECT_NEAR(math::wrap_pi(yaw), 0.0, 3 * kDeg);
+  EXPECT_NEAR(math::wrap_pi(loop.yaw), 0.0, 3 * kDeg);
 }
 
 TEST(EdgeGuard, SteepestApproachFromTheTurnRadius) {
@@ -166,17 +184,15 @@ double least_distance_to_wall_ahead(bool guard, double wall_north = 50.0, double
   p.edge_approach_guard = guard;
   EdgeFollower ef;
   GuidanceInput g;
-  g.waypoint_index = 1;
-  g.leg_end_north_m = 5000;
-  g.altitude_ref_m = 20;
-  ef.start(Side::kStarboard, g, 0.0, p, 2.05);
+  start_on_long_leg(ef, g, p);
   const test::Solid wall = [&](double n, double, double) { return n >= wall_north; };
   test::SyntheticSonar sonar;
   sonar.step_m = 0.02;
   VehicleState s = test::level_state(45);
-  double yaw = 0.0, r = 0.0, r_lag = 0.0, least = 1e9;
-  const double J = p.yaw_inertia_kgm2, D = p.yaw_damping_nms, Kp = p.heading_kp_nm_per_rad,
-               Kd = p.heading_kd_nms_per_rad;
+  double least = 1e9;
+  HeadingLoop loop;
+  loop.saturate = true;
+  loop.lag_s = lag_s;
   bool guarded = false;
   for (int i = 1; i <= 900; ++i) {  // 90 s
     const double t = 0.1 * i;
@@ -184,22 +200,12 @@ double least_distance_to_wall_ahead(bool guard, double wall_north = 50.0, double
     const SonarMeasurements m = preprocess_sonar(f, s, static_cast<int64_t>(t * 1e6), p);
     g.cross_track_m = s.east_m;
     g.along_track_m = s.north_m;
-    const double psi_ref = ef.step(m, s, yaw, g, kNoIce, t, p);
+    const double psi_ref = ef.step(m, s, loop.yaw, g, kNoIce, t, p);
     guarded = guarded || ef.guard_active();
-    for (int k = 0; k < 10; ++k) {
-      const double dt = 0.01;
-      r += (Kp * (psi_ref - yaw) - (D + Kd) * r) / J * dt;
-      r = std::clamp(r, -p.max_yaw_rate_radps, p.max_yaw_rate_radps);  // full rudder
-      r_lag += lag_s > 0 ? (r - r_lag) * dt / lag_s : r - r_lag;
-      yaw += r_lag * dt;
-      s.north_m += 2.05 * std::cos(yaw) * dt;
-      s.east_m += 2.05 * std::sin(yaw) * dt;
-      least = std::min(least, wall_north - s.north_m);
-    }
-    s.yaw_rad = math::wrap_pi(yaw);
+    loop.run(p, psi_ref, s, [&] { least = std::min(least, wall_north - s.north_m); });
   }
   EXPECT_EQ(guarded, guard);
-  EXPECT_NEAR(math::wrap_pi(yaw), 90 * kDeg, 15 * kDeg);  // along the wall, to starboard
+  EXPECT_NEAR(math::wrap_pi(loop.yaw), 90 * kDeg, 15 * kDeg);  // along the wall, to starboard
   return least;
 }
 
