@@ -30,7 +30,8 @@ double pit_elevation(const world::AscGrid& ice, double max_distance_m) {
 Eigen::Vector3d mirror(const Eigen::Vector3d& p) {
   return {p.x(), p.y(), -p.z()};
 }
-constexpr int kHullPoints = 9;  // samples along the hull axis, then local refinement
+// The clearance along the hull axis is found to within this (a bound, see axis_distance).
+constexpr double kAxisTolerance_m = 0.01;
 }  // namespace
 
 ClearanceModel::ClearanceModel(const world::AscGrid& bottom,
@@ -61,11 +62,13 @@ ClearanceModel ClearanceModel::flat(double bottom_depth_m, std::optional<double>
 
 double ClearanceModel::axis_distance(const world::World& w, const Eigen::Vector3d& a,
                                      const Eigen::Vector3d& b) const {
-  // The point distance is 1-Lipschitz. Ends and middle first: far from everything (the
-  // search radius) or 20 m away (sampling error ~ s^2 / 8 D about 2 cm) they
-  // suffice; otherwise kHullPoints samples and a golden-section refinement between the best
-  // sample's neighbours (exact for planar surfaces, where the minimum is at an end).
-  // Each query starts from the previous one's closest point (the same result, faster).
+  // Least distance from the segment a-b to the surface, to within kAxisTolerance_m. The
+  // squared distance to any set obeys |x|^2 - f(x)^2 convex (a maximum of linear functions),
+  // so between samples fa, fb a distance l apart, at fraction u:
+  //   f^2 >= (1 - u) fa^2 + u fb^2 - u (1 - u) l^2.
+  // Intervals whose bound can still beat the best sample by more than the tolerance are
+  // halved; the rest are done. Ends and middle first. Each query starts from the previous
+  // one's closest point (the same result, faster).
   Eigen::Vector3d near = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   auto f = [&](double s) {
     const world::Distance d = w.least_distance(a + s * (b - a), near);
@@ -76,45 +79,26 @@ double ClearanceModel::axis_distance(const world::World& w, const Eigen::Vector3
   const double f0 = f(0.0), fm = f(0.5), f1 = f(1.0);
   double best = std::min({f0, fm, f1});
   if (!std::isfinite(best) || fm - 0.5 * len > max_distance_m_ + hull_.diameter_m) return best;
-  if (best > 20.0) return best;  // sampling error (len/2)^2 / (8 D) < 2.2 cm for the 3.75 m axis
-  int ib = best == f0 ? 0 : (best == f1 ? kHullPoints - 1 : (kHullPoints - 1) / 2);
-  std::array<double, kHullPoints> d{};
-  for (int i = 0; i < kHullPoints; ++i) {
-    d[i] = i == 0 ? f0
-                  : (i == kHullPoints - 1 ? f1
-                                          : (2 * i == kHullPoints - 1
-                                                 ? fm
-                                                 : f(static_cast<double>(i) / (kHullPoints - 1))));
-    if (d[i] < best) {
-      best = d[i];
-      ib = i;
-    }
+  struct Interval {
+    double s0, s1, f0, f1;
+  };
+  std::array<Interval, 64> stack{};
+  int n = 0;
+  stack[n++] = {0.0, 0.5, f0, fm};
+  stack[n++] = {0.5, 1.0, fm, f1};
+  while (n > 0) {
+    const Interval iv = stack[--n];
+    const double l = len * (iv.s1 - iv.s0);
+    const double l2 = l * l, fa2 = iv.f0 * iv.f0, fb2 = iv.f1 * iv.f1;
+    const double u = l2 > 0.0 ? std::clamp((fa2 + l2 - fb2) / (2.0 * l2), 0.0, 1.0) : 0.0;
+    const double bound2 = (1.0 - u) * fa2 + u * fb2 - u * (1.0 - u) * l2;
+    if (std::sqrt(std::max(bound2, 0.0)) >= best - kAxisTolerance_m || n + 2 > 64) continue;
+    const double sm = 0.5 * (iv.s0 + iv.s1), fmid = f(sm);
+    best = std::min(best, fmid);
+    stack[n++] = {iv.s0, sm, iv.f0, fmid};
+    stack[n++] = {sm, iv.s1, fmid, iv.f1};
   }
-  const double h = 1.0 / (kHullPoints - 1);
-  // Lipschitz lower bound on the intervals next to the best sample: refine only if it can win.
-  double lb = best;
-  if (ib > 0) lb = std::min(lb, 0.5 * (d[ib - 1] + d[ib] - len * h));
-  if (ib < kHullPoints - 1) lb = std::min(lb, 0.5 * (d[ib + 1] + d[ib] - len * h));
-  if (lb >= best - 0.005) return best;
-  double lo = std::max(0.0, (ib - 1) * h), hi = std::min(1.0, (ib + 1) * h);
-  constexpr double g = 0.6180339887498949;
-  double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo), g1 = f(x1), g2 = f(x2);
-  for (int it = 0; it < 6; ++it) {
-    if (g1 < g2) {
-      hi = x2;
-      x2 = x1;
-      g2 = g1;
-      x1 = hi - g * (hi - lo);
-      g1 = f(x1);
-    } else {
-      lo = x1;
-      x1 = x2;
-      g1 = g2;
-      x2 = lo + g * (hi - lo);
-      g2 = f(x2);
-    }
-  }
-  return std::min({best, g1, g2});
+  return best;
 }
 
 Clearance ClearanceModel::query(const Eigen::Vector3d& pos, const Eigen::Matrix3d& R) const {

@@ -110,3 +110,38 @@ TEST(PlantClearance, IceEdgeWithOpenWater) {
   EXPECT_NEAR(k.bottom_m, 200.0, 1e-9);  // beyond the search radius
   EXPECT_EQ(k.contact, Contact::kNone);
 }
+
+// The hull-axis search against a dense sampling of the axis on the steepest thesis terrain:
+// within its 1 cm tolerance, never above the dense answer by more, never below it by more than
+// the dense sampling's own error.
+TEST(PlantClearance, AxisSearchWithinOneCentimetreOfDenseSampling) {
+  const auvsil::world::AscGrid g = auvsil::world::load_asc(
+      std::string(AUVSIL_SOURCE_DIR) + "/config/scenarios/terrain/extreme_terrain_bottom.asc");
+  const ClearanceModel c(g, std::nullopt, {}, kHull, 200.0);
+  const auvsil::world::World w(g);
+  uint64_t seed = 7;
+  auto uniform = [&](double lo, double hi) {
+    seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+    return lo + (hi - lo) * static_cast<double>(seed >> 11) / 9007199254740992.0;
+  };
+  int near_cases = 0;
+  for (int k = 0; k < 300; ++k) {
+    const double n = uniform(g.yll_north_m + 60, g.yll_north_m + g.nrows * g.cell_m - 60);
+    const double e = uniform(g.xll_east_m + 60, g.xll_east_m + g.ncols * g.cell_m - 60);
+    const double depth = w.bottom_depth_m(n, e) - uniform(1.0, 40.0);
+    const Eigen::Matrix3d R = rotation_body_to_ned(uniform(-0.5, 0.5), uniform(-1.0, 1.0),
+                                                   uniform(-3.1, 3.1));
+    const Eigen::Vector3d pos(n, e, depth), axis = R.col(0) * kHalf;
+    double dense = std::numeric_limits<double>::infinity();
+    for (int i = 0; i <= 400; ++i) {
+      const Eigen::Vector3d p = pos + axis - (2.0 * i / 400.0) * axis;
+      dense = std::min(dense, w.least_distance(p).distance_m);
+    }
+    dense -= kR;
+    const double got = c.query(pos, R).bottom_m;
+    EXPECT_LE(got, dense + 0.01 + 1e-9) << k;
+    EXPECT_GE(got, dense - 1e-3) << k;
+    near_cases += dense < 10.0;
+  }
+  EXPECT_GT(near_cases, 50);  // the cases that need the search, not just its ends and middle
+}

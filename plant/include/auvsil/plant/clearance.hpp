@@ -2,8 +2,8 @@
 // (length x diameter along body x, centred on the BODY origin), to the bottom and to the
 // ice underside, its least depth below the sea surface, and whether it touches either
 // or breaks the surface. Uses the world model (auvsil/world/world.hpp): the distance to
-// the capsule is the distance to its axis segment (9 points plus a local refinement)
-// minus its radius.
+// the capsule is the distance to its axis segment minus its radius; the segment distance is
+// found to within 1 cm by halving the intervals that a rigorous lower bound cannot rule out.
 #pragma once
 
 #include <memory>
