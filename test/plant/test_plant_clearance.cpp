@@ -129,8 +129,8 @@ TEST(PlantClearance, AxisSearchWithinOneCentimetreOfDenseSampling) {
     const double n = uniform(g.yll_north_m + 60, g.yll_north_m + g.nrows * g.cell_m - 60);
     const double e = uniform(g.xll_east_m + 60, g.xll_east_m + g.ncols * g.cell_m - 60);
     const double depth = w.bottom_depth_m(n, e) - uniform(1.0, 40.0);
-    const Eigen::Matrix3d R = rotation_body_to_ned(uniform(-0.5, 0.5), uniform(-1.0, 1.0),
-                                                   uniform(-3.1, 3.1));
+    const Eigen::Matrix3d R =
+        rotation_body_to_ned(uniform(-0.5, 0.5), uniform(-1.0, 1.0), uniform(-3.1, 3.1));
     const Eigen::Vector3d pos(n, e, depth), axis = R.col(0) * kHalf;
     double dense = std::numeric_limits<double>::infinity();
     for (int i = 0; i <= 400; ++i) {
