@@ -322,9 +322,7 @@ CasOutput CollisionAvoidance::step(int64_t now_us, const VehicleState& state_in,
       ref.priority = Priority::kRoll;
       finish(yaw, false);
       if (g.waypoint_index != unreachable_.waypoint_index()) unreachable_.start(g, s);  // new leg
-      if (unreachable_.update(g, s,
-                              edge_.finished() && g.waypoint_index == unreachable_.waypoint_index(),
-                              p_.unreachable_winding_turns) &&
+      if (unreachable_.update(g, s, edge_.finished(), p_.unreachable_winding_turns) &&
           skipped_waypoint_ != g.waypoint_index) {
         skipped_waypoint_ = g.waypoint_index;
         reason_ = unreachable_.reason();

@@ -152,6 +152,7 @@ double EdgeFollower::step(const SonarMeasurements& m, const VehicleState& s, dou
   last_ = edge_measure(m, s, ice, side_, g.altitude_ref_m, p);
   const double sigma = side_sign(side_);
   double psi = yaw;
+  guard_active_ = false;
   if (last_.side_valid) {
     const double d = last_.distance_m;
     if (have_prev_ && dt > 0.0) {
@@ -166,7 +167,6 @@ double EdgeFollower::step(const SonarMeasurements& m, const VehicleState& s, dou
     const double ff = last_.ff_valid ? last_.ff_angle_rad : std::nan("");
     psi = edge_law(yaw, side_, d, d_rate_, ff, u0_, gains_, p);
     double d_perp = 0.0, angle = 0.0;
-    guard_active_ = false;
     if (p.edge_approach_guard && edge_approach(last_, d_rate_, u0_, d_perp, angle)) {
       const double min_away = angle - edge_max_approach_rad(d_perp, u0_, p);
       if (sigma * (psi - yaw) < min_away) {

@@ -223,8 +223,10 @@ class GncNode : public runtime::NodeBase {
     }
     // ---- guidance
     LosOutput g = los_->last();
-    if (ref_ && ref_->has() && ref_->latest().skip_waypoint_number > 0 &&
-        usable(ref_->latest(), t) && los_->skip(ref_->latest().skip_waypoint_number - 1)) {
+    const bool steps = !scenario_.reference_steps.empty();
+    const bool ref_ok = !steps && ref_ && ref_->has() && usable(ref_->latest(), t);
+    if (ref_ok && ref_->latest().skip_waypoint_number > 0 &&
+        los_->skip(ref_->latest().skip_waypoint_number - 1)) {
       std::cerr << "gnc: waypoint index " << ref_->latest().skip_waypoint_number - 1
                 << " declared unreachable by the CAS at t=" << t << " s: skipped\n";
     }
@@ -239,7 +241,6 @@ class GncNode : public runtime::NodeBase {
     ref.priority = cfg_.priority;
     ref.yaw_rad = g.yaw_ref_rad;
     VerticalRequest vreq = own;
-    const bool steps = !scenario_.reference_steps.empty();
     if (steps) {
       // Thesis autopilot test: the references are the scenario's steps (guidance and CAS bypassed).
       ref.yaw_rad = scenario_.start.heading_rad;
@@ -250,7 +251,7 @@ class GncNode : public runtime::NodeBase {
           ref.yaw_rad = s.yaw_rad, ref.pitch_rad = s.pitch_rad, ref.roll_rad = s.roll_rad;
       vreq.mode = VerticalMode::kPitch;
       vreq.pitch_ref_rad = ref.pitch_rad;
-    } else if (ref_ && ref_->has() && usable(ref_->latest(), t)) {
+    } else if (ref_ok) {
       const autopilot_ref_t& r = ref_->latest();
       ref.roll_rad = r.roll_ref_rad;
       ref.yaw_rad = r.yaw_ref_rad;

@@ -48,11 +48,17 @@ def assert_plots(out):
     assert (out / "report.html").exists()
 
 
-def test_rugged_terrain_reflexive_avoidance():
-    out, m, log = run("rugged_terrain")
+def accept(scenario: str):
+    """Runs a scenario with the CAS: safe, complete and plotted; returns its metrics and log."""
+    out, m, log = run(scenario)
     assert_safe_and_complete(m)
-    assert m["reflexive_count"] >= 1
     assert_plots(out)
+    return m, log
+
+
+def test_rugged_terrain_reflexive_avoidance():
+    m, _ = accept("rugged_terrain")
+    assert m["reflexive_count"] >= 1
 
 
 def test_rugged_terrain_without_cas_breaks_the_critical_distance():
@@ -61,8 +67,7 @@ def test_rugged_terrain_without_cas_breaks_the_critical_distance():
 
 
 def test_rugged_islet_reflexive_then_depth_limit_and_edge_follower():
-    out, m, log = run("rugged_islet")
-    assert_safe_and_complete(m)
+    m, log = accept("rugged_islet")
     assert m["reflexive_count"] >= 1 and m["edge_follow_count"] >= 1
     order = modes_in_order(log)
     assert order.index(MODE_REFLEXIVE) < order.index(MODE_EDGE_FOLLOW)
@@ -72,28 +77,22 @@ def test_rugged_islet_reflexive_then_depth_limit_and_edge_follower():
     ef = np.flatnonzero(st.mode == MODE_EDGE_FOLLOW)
     k = np.searchsorted(truth.utime, st.utime[ef])
     np.testing.assert_allclose(truth.depth_m[k], st.min_depth_m[ef], atol=2.0)
-    assert_plots(out)
 
 
 def test_extreme_terrain_edge_follows_round_the_bank():
-    out, m, _ = run("extreme_terrain")
-    assert_safe_and_complete(m)
+    m, _ = accept("extreme_terrain")
     assert m["edge_follow_count"] >= 1
-    assert_plots(out)
 
 
 def test_vertical_obstacle_repeated_reflexive_then_edge_follower():
-    out, m, log = run("vertical_obstacle")
-    assert_safe_and_complete(m)
+    m, log = accept("vertical_obstacle")
     assert m["reflexive_count"] >= 2 and m["edge_follow_count"] >= 1
     order = modes_in_order(log)
     assert order.index(MODE_REFLEXIVE) < order.index(MODE_EDGE_FOLLOW)
-    assert_plots(out)
 
 
 def test_level_ice_edge_follows_with_the_ice_depth_within_5_cm():
-    out, m, log = run("level_ice")
-    assert_safe_and_complete(m)
+    m, log = accept("level_ice")
     assert m["edge_follow_count"] >= 1
     st = log["CAS_STATUS"]
     detected = st.ice_detected == 1
@@ -102,12 +101,10 @@ def test_level_ice_edge_follows_with_the_ice_depth_within_5_cm():
     during_ef = detected & (st.mode == MODE_EDGE_FOLLOW)
     assert during_ef.any()
     np.testing.assert_allclose(st.ice_depth_m[during_ef], 30.0, atol=0.05)
-    assert_plots(out)
 
 
 def test_varying_ice_edge_follows_at_the_lowest_measured_ice():
-    out, m, log = run("varying_ice")
-    assert_safe_and_complete(m)
+    m, log = accept("varying_ice")
     assert m["edge_follow_count"] >= 1
     st = log["CAS_STATUS"]
     ef = (st.mode == MODE_EDGE_FOLLOW) & (st.ice_detected == 1)
@@ -115,12 +112,10 @@ def test_varying_ice_edge_follows_at_the_lowest_measured_ice():
     # The depth limit under edge following sits the minimum distance below the deepest
     # ice measured so far (thesis 10.3, 10.4).
     np.testing.assert_allclose(st.min_depth_m[ef] - st.ice_depth_m[ef], 15.0, atol=0.05)
-    assert_plots(out)
 
 
 def test_waypoint_inside_the_obstacle_is_skipped_and_the_mission_goes_on():
-    out, m, log = run("waypoint_in_obstacle")
-    assert_safe_and_complete(m)
+    m, log = accept("waypoint_in_obstacle")
     assert m["skipped_waypoints"] == [0]
     assert m["final_waypoint_index"] == 1
     st = log["CAS_STATUS"]
@@ -132,4 +127,3 @@ def test_waypoint_inside_the_obstacle_is_skipped_and_the_mission_goes_on():
     g = log["GUIDANCE"]
     first = np.flatnonzero(g.waypoint_index == 1)[0]
     assert g.distance_to_waypoint_m[first - 1] > 50.0
-    assert_plots(out)
