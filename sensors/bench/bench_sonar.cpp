@@ -4,10 +4,11 @@
 // marcher; full update < 20 us; FLS image < 1 ms.
 #include <time.h>
 
-#include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "auvsil/sensors/fls_image.hpp"
@@ -26,8 +27,35 @@ struct Clock {
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
   }
 };
-double seconds(double a, double b) {
-  return b - a;
+// The least thread CPU time of kReps runs of f: other tenants of a shared
+// machine (caches, memory bandwidth, a busy hyperthread sibling) only ever add
+// time, so the least is the figure that belongs to the code.
+constexpr int kReps = 5;
+template <class F>
+double best_seconds(F&& f) {
+  double best = 1e300;
+  for (int k = 0; k < kReps; ++k) {
+    const double t0 = Clock::now();
+    f();
+    best = std::min(best, Clock::now() - t0);
+  }
+  return best;
+}
+
+// The same for two figures that are compared (a ratio): their runs alternate,
+// so that both meet the same conditions.
+template <class F, class G>
+std::pair<double, double> best_seconds_paired(F&& f, G&& g) {
+  std::pair<double, double> best{1e300, 1e300};
+  for (int k = 0; k < kReps; ++k) {
+    double t0 = Clock::now();
+    f();
+    best.first = std::min(best.first, Clock::now() - t0);
+    t0 = Clock::now();
+    g();
+    best.second = std::min(best.second, Clock::now() - t0);
+  }
+  return best;
 }
 
 // Rugged synthetic terrain (elevation, m) sampled on an n x n grid of `cell` metres.
@@ -84,38 +112,27 @@ RayFigures bench_rays(const world::World& w, int n_exact, int n_march) {
   const auto rays = make_rays(w, n_exact, 1);
   volatile double sink = 0.0;
   int hits = 0;
-  // Warm-up, then time.
-  for (int i = 0; i < std::min(n_exact, 10000); ++i)
-    sink = sink + w.cast_ray(rays[i].o, rays[i].d, 50.0).range_m;
-  auto t0 = Clock::now();
-  double acc = 0.0;
-  for (const Ray& r : rays) {
-    const auto h = w.cast_ray(r.o, r.d, 50.0);
-    acc += h.range_m;
-    hits += h.kind != world::HitKind::kNone;
-  }
-  auto t1 = Clock::now();
-  sink = sink + acc;
-  const double exact = rays.size() / seconds(t0, t1);
+  for (const Ray& r : rays) hits += w.cast_ray(r.o, r.d, 50.0).kind != world::HitKind::kNone;
+  const auto [t_exact, t_march] = best_seconds_paired(
+      [&] {
+        double acc = 0.0;
+        for (const Ray& r : rays) acc += w.cast_ray(r.o, r.d, 50.0).range_m;
+        sink = sink + acc;
+      },
+      [&] {
+        double acc = 0.0;
+        for (int i = 0; i < n_march; ++i)
+          acc += world::march_ray(w, rays[i].o, rays[i].d, 50.0, 0.1).range_m;
+        sink = sink + acc;
+      });
+  const double exact = rays.size() / t_exact, march = n_march / t_march;
   double max_diff = 0.0;
-  t0 = Clock::now();
-  for (int i = 0; i < n_march; ++i) {
-    const auto m = world::march_ray(w, rays[i].o, rays[i].d, 50.0, 0.1);
-    acc += m.range_m;
-    const auto h = w.cast_ray(rays[i].o, rays[i].d, 50.0);
-    (void)h;
-  }
-  t1 = Clock::now();
-  // The exact casts inside the loop are ~1/100 of its time; subtract them anyway.
-  const double t_exact_part = n_march / exact;
-  const double march = n_march / std::max(1e-9, seconds(t0, t1) - t_exact_part);
   for (int i = 0; i < n_march; ++i) {
     const auto m = world::march_ray(w, rays[i].o, rays[i].d, 50.0, 0.1);
     const auto h = w.cast_ray(rays[i].o, rays[i].d, 50.0);
     if (m.kind != world::HitKind::kNone && h.kind != world::HitKind::kNone)
       max_diff = std::max(max_diff, m.range_m - h.range_m);
   }
-  sink = sink + acc;
   // Coherent bundles: 157 sonar lines from one pose, poses 2 m apart along a track (as in a run).
   const sensors::SonarModel model(sensors::SonarConfig::thesis_default());
   std::vector<Eigen::Vector3d> dirs;
@@ -127,39 +144,40 @@ RayFigures bench_rays(const world::World& w, int n_exact, int n_march) {
     for (const auto& l : model.fls_lines(b)) dirs.push_back(l.dir_body);
   const int poses = 4000;
   const double n0 = w.north_min_m() + 100, e0 = w.east_min_m() + 100;
-  t0 = Clock::now();
+  std::vector<Eigen::Vector3d> origins;
   for (int k = 0; k < poses; ++k) {
     const double n = n0 + 0.4 * k, e = e0 + 0.25 * k;
-    const Eigen::Vector3d o(n, e, w.bottom_depth_m(n, e) - 20.0);
-    for (const auto& d : dirs) acc += w.cast_ray(o, d, 50.0).range_m;
+    origins.emplace_back(n, e, w.bottom_depth_m(n, e) - 20.0);
   }
-  t1 = Clock::now();
-  sink = sink + acc;
-  const double bundle = poses * dirs.size() / seconds(t0, t1);
+  const double bundle = poses * dirs.size() / best_seconds([&] {
+                          double acc = 0.0;
+                          for (const auto& o : origins)
+                            for (const auto& d : dirs) acc += w.cast_ray(o, d, 50.0).range_m;
+                          sink = sink + acc;
+                        });
   return {exact, march, static_cast<double>(hits) / rays.size(), max_diff, bundle};
 }
 
 }  // namespace
 
 int main() {
-  std::printf("bench_sonar (1 thread, thread CPU time)\n\n");
+  std::printf("bench_sonar (1 thread, thread CPU time, the least of %d runs of each)\n\n", kReps);
   std::printf("%-26s %13s %13s %13s %7s %6s %12s\n", "ray casting, 50 m rays", "exact random",
               "exact sonar", "march 0.1 m", "ratio", "hits", "march error");
   const world::World w10 = make_world(300, 10.0, 0.5);  // 3 km x 3 km, thesis resolution
   const world::World w1 = make_world(2000, 1.0, 0.5);   // 2 km x 2 km at 1 m, with roughness
   for (const auto& [name, w] :
        {std::pair{"10 m grid (300 x 300)", &w10}, {"1 m grid (2000 x 2000)", &w1}}) {
-    const RayFigures f = bench_rays(*w, 1'000'000, 5000);
+    const RayFigures f = bench_rays(*w, 1'000'000, 20000);
     std::printf("%-26s %13.3g %13.3g %13.3g %6.0fx %5.0f%% %10.3f m\n", name, f.exact_rps,
                 f.bundle_rps, f.march_rps, f.exact_rps / f.march_rps, 100.0 * f.hit_fraction,
                 f.max_diff_m);
   }
   std::printf(
       "  [ray/s]. random: origins anywhere, 20 m above the bottom, directions from 20 deg up to\n"
-      "  straight down; sonar: the 157 sonar lines from poses along a track. ratio = exact random "
-      "/\n"
-      "  march (same rays). march error = worst overshoot of the 0.1 m march against the exact "
-      "hit.\n"
+      "  straight down; sonar: the 157 sonar lines from poses along a track. ratio = exact random\n"
+      "  / march (same rays). march error = worst overshoot of the 0.1 m march against the exact\n"
+      "  hit (more than 0.1 m: the march stepped over a grazing hit).\n"
       "  Goals: >= 1e7 ray/s on the 10 m grid, >= 10x the marcher.\n\n");
 
   // Full sonar update: all five sonars.
@@ -177,10 +195,10 @@ int main() {
   }
   volatile double sink = 0.0;
   for (int i = 0; i < 1000; ++i) sink = sink + model.measure(w10, poses[i]).fls[22].range_m;
-  auto t0 = Clock::now();
-  for (const auto& p : poses) sink = sink + model.measure(w10, p).fls[22].range_m;
-  auto t1 = Clock::now();
-  const double us = 1e6 * seconds(t0, t1) / poses.size();
+  const double us = 1e6 / poses.size() * best_seconds([&] {
+                      for (const auto& p : poses)
+                        sink = sink + model.measure(w10, p).fls[22].range_m;
+                    });
   std::printf("%-34s %10.2f us  (%d lines, goal < 20 us)\n", "full sonar update (5 sonars)", us,
               model.line_count());
 
@@ -189,33 +207,33 @@ int main() {
   nc.noise.enabled = true;
   nc.noise.dropout_probability = 0.01;
   const sensors::SonarModel noisy(nc);
-  t0 = Clock::now();
-  for (size_t i = 0; i < poses.size(); ++i)
-    sink = sink + noisy.measure(w10, poses[i], i).fls[22].range_m;
-  t1 = Clock::now();
-  std::printf("%-34s %10.2f us\n", "full sonar update, noise on",
-              1e6 * seconds(t0, t1) / poses.size());
+  const double us_noisy = 1e6 / poses.size() * best_seconds([&] {
+                            for (size_t i = 0; i < poses.size(); ++i)
+                              sink = sink + noisy.measure(w10, poses[i], i).fls[22].range_m;
+                          });
+  std::printf("%-34s %10.2f us\n", "full sonar update, noise on", us_noisy);
 
   // Clearance queries (the plant's hull axis, 4.5 m, at 20 m altitude).
-  t0 = Clock::now();
   const int nq = 2000;
-  for (int i = 0; i < nq; ++i) {
-    const auto& p = poses[i];
-    const Eigen::Vector3d a(p.north_m, p.east_m, p.depth_m);
-    const Eigen::Vector3d b =
-        a + 4.5 * Eigen::Vector3d(std::cos(p.yaw_rad), std::sin(p.yaw_rad), 0.0);
-    sink = sink + w10.least_distance_segment(a, b, 1e-3).distance_m;
-  }
-  t1 = Clock::now();
-  const double us_seg = 1e6 * seconds(t0, t1) / nq;
-  t0 = Clock::now();
-  for (int i = 0; i < nq; ++i)
-    sink = sink +
-           w10.least_distance(Eigen::Vector3d(poses[i].north_m, poses[i].east_m, poses[i].depth_m))
-               .distance_m;
-  t1 = Clock::now();
+  const double us_seg =
+      1e6 / nq * best_seconds([&] {
+        for (int i = 0; i < nq; ++i) {
+          const auto& p = poses[i];
+          const Eigen::Vector3d a(p.north_m, p.east_m, p.depth_m);
+          const Eigen::Vector3d b =
+              a + 4.5 * Eigen::Vector3d(std::cos(p.yaw_rad), std::sin(p.yaw_rad), 0.0);
+          sink = sink + w10.least_distance_segment(a, b, 1e-3).distance_m;
+        }
+      });
+  const double us_point =
+      1e6 / nq * best_seconds([&] {
+        for (int i = 0; i < nq; ++i)
+          sink = sink + w10.least_distance(
+                               Eigen::Vector3d(poses[i].north_m, poses[i].east_m, poses[i].depth_m))
+                            .distance_m;
+      });
   std::printf("%-34s %10.2f us  (point: %.2f us)\n", "least distance, 4.5 m segment", us_seg,
-              1e6 * seconds(t0, t1) / nq);
+              us_point);
 
   // One FLS image. OpenCV on one thread: thread CPU time then counts all of the image's work.
   cv::setNumThreads(1);
@@ -224,23 +242,22 @@ int main() {
   sensors::FlsImage img;
   const int frames = 200;
   for (int i = 0; i < 10; ++i) imager.render(w10, poses[i], i, img, true);
-  t0 = Clock::now();
-  for (int i = 0; i < frames; ++i) imager.render(w10, poses[i], i, img, false);
-  t1 = Clock::now();
-  const double ms_render = 1e3 * seconds(t0, t1) / frames;
+  const double ms_render = 1e3 / frames * best_seconds([&] {
+                             for (int i = 0; i < frames; ++i)
+                               imager.render(w10, poses[i], i, img, false);
+                           });
   cv::Mat db;
-  t0 = Clock::now();
-  for (int i = 0; i < frames; ++i) imager.echo(w10, poses[i], i, db);
-  t1 = Clock::now();
-  const double ms_echo = 1e3 * seconds(t0, t1) / frames;
-  t0 = Clock::now();
+  const double ms_echo = 1e3 / frames * best_seconds([&] {
+                           for (int i = 0; i < frames; ++i) imager.echo(w10, poses[i], i, db);
+                         });
   size_t bytes = 0;
-  for (int i = 0; i < frames; ++i) {
-    imager.render(w10, poses[i], i, img, true);
-    bytes += img.png.size();
-  }
-  t1 = Clock::now();
-  const double ms_png = 1e3 * seconds(t0, t1) / frames;
+  const double ms_png = 1e3 / frames * best_seconds([&] {
+                          bytes = 0;
+                          for (int i = 0; i < frames; ++i) {
+                            imager.render(w10, poses[i], i, img, true);
+                            bytes += img.png.size();
+                          }
+                        });
   std::printf("%-34s %10.3f ms  (echo model %.3f ms: %d beams x %d lines x %d bins; %dx%d px)\n",
               "FLS image, rendered", ms_render, ms_echo, sensors::kFlsBeams,
               imager.config().lines_per_beam, imager.config().range_bins, imager.config().width_px,

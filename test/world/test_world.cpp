@@ -266,6 +266,56 @@ TEST(World, RandomRaysNearestModeAndIceAgainstFineMarch) {
   }
 }
 
+// A short ray (6 cells or less) walks level 0 from the origin's patch; a long one
+// descends the max pyramid. Both must find the same first hit: same range, same
+// normal, same surface, in both interpolations and under ice, also from origins
+// on patch faces and corners (where the start patch depends on the direction).
+TEST(World, ShortAndLongRaysFindTheSameFirstHit) {
+  AscGrid bottom = sample(40, 10.0, bumpy_elev);
+  AscGrid ice = sample(
+      40, 10.0, [](double n, double e) { return -(35.0 + 10.0 * std::sin(0.05 * n + 0.03 * e)); });
+  for (int r = 0; r < ice.nrows; ++r)
+    for (int c = 14; c < 18; ++c) ice.data[static_cast<size_t>(r) * ice.ncols + c] = std::nan("");
+  for (const Interpolation interp : {Interpolation::kBilinear, Interpolation::kNearest}) {
+    WorldOptions opt;
+    opt.interpolation = interp;
+    const World w(bottom, ice, opt);
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> pos(60.0, 330.0), dep(30.0, 95.0), ang(-1.0, 1.0);
+    std::uniform_int_distribution<int> face(6, 33);
+    int compared = 0, hits = 0;
+    for (int k = 0; k < 3000; ++k) {
+      Vector3d o(pos(rng), pos(rng), dep(rng));
+      if (k % 3 == 1) o.x() = 10.0 * face(rng);  // on a north/south patch face
+      if (k % 3 == 2) o.y() = 10.0 * face(rng);  // on an east/west face (or a corner)
+      const auto ice_here = w.ice_depth_m(o.x(), o.y());
+      if (o.z() >= w.bottom_depth_m(o.x(), o.y()) || (ice_here && o.z() <= *ice_here)) continue;
+      Vector3d d(ang(rng), ang(rng), ang(rng));
+      if (k % 5 == 0) d.x() = 0.0;  // along an axis
+      if (k % 7 == 0) d.y() = 0.0;
+      if (d.norm() < 1e-3) continue;
+      d.normalize();
+      const double horizontal = std::hypot(d.x(), d.y());
+      const double t_short = horizontal > 0.0 ? std::min(50.0, 55.0 / horizontal) : 50.0;
+      const auto s = w.cast_ray(o, d, t_short);  // level 0 (at most 5.5 cells across)
+      const auto l = w.cast_ray(o, d, 400.0);    // the pyramid
+      ++compared;
+      if (s.kind == HitKind::kNone) {
+        if (l.kind != HitKind::kNone) {
+          EXPECT_GT(l.range_m, t_short - 1e-9) << "k " << k;
+        }
+        continue;
+      }
+      ++hits;
+      ASSERT_EQ(l.kind, s.kind) << "k " << k;
+      EXPECT_NEAR(l.range_m, s.range_m, 1e-9) << "k " << k;
+      EXPECT_LT((l.normal_ned - s.normal_ned).norm(), 1e-9) << "k " << k;
+    }
+    EXPECT_GT(compared, 1500);
+    EXPECT_GT(hits, 300);
+  }
+}
+
 TEST(World, GrazingRaysAreCaught) {
   // Rays that pass 1 mm below a surface point along a nearly horizontal line:
   // they just clip the terrain; a 0.1 m march misses many, the exact caster none.

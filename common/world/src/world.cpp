@@ -50,6 +50,8 @@ class Heightfield {
       pn0_ = n_center0_;
       pe0_ = e_center0_;
     }
+    pn1_ = pn0_ + py_ * h_;
+    pe1_ = pe0_ + px_ * h_;
     extend_ = outside.mode == Outside::Mode::kExtendEdge;
     out_value_ = value_sign * outside.elevation_m;
     build_pyramid();
@@ -111,8 +113,8 @@ class Heightfield {
     r.dn = d[0];
     r.de = d[1];
     r.dh = zsign_ * d[2];
-    r.inv_dn = r.dn != 0.0 ? 1.0 / r.dn : kInf;
-    r.inv_de = r.de != 0.0 ? 1.0 / r.de : kInf;
+    r.inv_dn = 1.0 / r.dn;  // +-inf along an axis (then unused: sn = 0)
+    r.inv_de = 1.0 / r.de;
     r.x0 = (r.on - pn0_) * inv_h_;
     r.y0 = (r.oe - pe0_) * inv_h_;
     r.du = r.dn * inv_h_;
@@ -123,12 +125,23 @@ class Heightfield {
     Hit hit;
     // The ray's interval inside the lattice rectangle (slab method).
     double t_in = 0.0, t_out = tmax;
-    const double n_lo = pn0_, n_hi = pn0_ + py_ * h_, e_lo = pe0_, e_hi = pe0_ + px_ * h_;
+    const double n_lo = pn0_, n_hi = pn1_, e_lo = pe0_, e_hi = pe1_;
     const double n1 = r.on + tmax * r.dn, e1 = r.oe + tmax * r.de;
     bool found = false;
     if (r.on > n_lo && r.on < n_hi && r.oe > e_lo && r.oe < e_hi && n1 > n_lo && n1 < n_hi &&
         e1 > e_lo && e1 < e_hi) {
-      found = inside(r, 0.0, tmax, hit);  // the common case: both ends inside the lattice
+      // The common case: both ends inside the lattice.
+      if (tmax * tmax * (r.du * r.du + r.dv * r.dv) <= 36.0) {
+        // Short (6 patches or less, as in inside()): a plain level-0 walk from the
+        // origin's patch. x0, y0 > 0 here, so truncation is floor (then clamped).
+        const double tl = std::min(1e-9, 0.5 * tmax);
+        const int i0 = std::min(static_cast<int>(r.x0 + tl * r.du), py_ - 1);
+        const int j0 = std::min(static_cast<int>(r.y0 + tl * r.dv), px_ - 1);
+        found = nearest_ ? inside_level0<true>(r, 0.0, tmax, i0, j0, hit)
+                         : inside_level0<false>(r, 0.0, tmax, i0, j0, hit);
+      } else {
+        found = inside(r, 0.0, tmax, hit);
+      }
     } else if (!(slab(r.on, r.dn, r.inv_dn, n_lo, n_hi, t_in, t_out) &&
                  slab(r.oe, r.de, r.inv_de, e_lo, e_hi, t_in, t_out))) {
       found = outside(r, 0.0, tmax, hit);
@@ -580,26 +593,24 @@ class Heightfield {
   }
 
   // The first entry into the solid for s in [0, len]; false when there is none.
+  // Whether there is one is decided without a branch (it is unpredictable for
+  // random rays); only an entry is then located.
   bool solve(const Ray& r, const Quad& q, double c1, double c2, double c3, double ta, double len,
              int entry_axis, Hit& hit) const {
     const double a = q.a, b = q.b, c = q.c;
+    const double fl = c + len * (b + a * len);
+    // Both ends above: a hit needs a dip (a > 0) with its vertex inside and below.
+    const double sv = -b / (2.0 * a);
+    const double fv = c + sv * (b + a * sv);
+    const bool at_start = c <= kGrazeTol, at_end = fl <= kGrazeTol;
+    const bool dip = (a > 0.0) & (sv > 0.0) & (sv < len) & (fv <= kGrazeTol);
+    if (!(at_start | at_end | dip)) return false;
     double s;
-    if (c <= kGrazeTol) {
+    if (at_start) {
       s = 0.0;
       hit.wall_axis = (c < -1e-7 && ta > 0.0) ? entry_axis : -1;
     } else {
-      const double fl = c + len * (b + a * len);
-      if (fl <= kGrazeTol) {
-        s = first_root(a, b, c, len);
-      } else {
-        // Both ends above: a hit needs a dip (a > 0) with its vertex inside.
-        if (a <= 0.0) return false;
-        const double sv = -b / (2.0 * a);
-        if (sv <= 0.0 || sv >= len) return false;
-        const double fv = c + sv * (b + a * sv);
-        if (fv > kGrazeTol) return false;
-        s = first_root(a, b, c, sv);
-      }
+      s = first_root(a, b, c, at_end ? len : sv);
       hit.wall_axis = -1;
     }
     hit.t = ta + s;
@@ -620,9 +631,9 @@ class Heightfield {
         s = -b / (2.0 * a);
       } else {
         const double q = -0.5 * (b + std::copysign(std::sqrt(disc), b));
-        const double r1 = q / a, r2 = q != 0.0 ? c / q : kInf;
-        const double s1 = r1 >= 0.0 ? r1 : kInf, s2 = r2 >= 0.0 ? r2 : kInf;
-        s = s2 < s1 ? s2 : s1;  // the lesser non-negative root, without branches
+        // With c > 0 the first root is c / q where f falls at 0 (b < 0: then
+        // c / q is the lesser positive root), else q / a (a < 0, one positive root).
+        s = b < 0.0 ? c / q : q / a;
         if (!std::isfinite(s)) s = hi;
       }
     }
@@ -692,7 +703,8 @@ class Heightfield {
 
   // Level-0 2D DDA (Amanatides & Woo, incremental crossings) for short rays:
   // patches whose maximum lies below the ray are skipped, the others get the
-  // exact test (thesis 4.3).
+  // exact test (thesis 4.3). The ray's height is carried from patch to patch
+  // and the maximum's index follows the steps.
   template <bool kNear>
   bool inside_level0(const Ray& r, double ta, double tb, int i, int j, Hit& hit) const {
     const double bn = (pn0_ + (i + (r.sn > 0)) * h_ - r.on) * r.inv_dn;  // next crossings
@@ -702,17 +714,21 @@ class Heightfield {
     const double dte = r.se ? h_ * std::fabs(r.inv_de) : kInf;
     const double* nd = nodes_.data();
     const float* m0 = pyr_.data();
-    const size_t stride = static_cast<size_t>(nx_);
+    const ptrdiff_t stride = nx_, dk_n = r.sn * static_cast<ptrdiff_t>(px_);
+    ptrdiff_t k = static_cast<ptrdiff_t>(i) * px_ + j;  // this patch's maximum: m0[k]
     double t = ta;
+    // The ray's height (less the graze tolerance) where it enters this patch.
+    const double oh = r.oh - kGrazeTol;
+    double h_in = oh + t * r.dh;
     int axis = ta > 0.0 ? entry_axis_at(r, ta) : -1;
     for (int guard = 0; guard < 100'000'000; ++guard) {
       double tx = tmn < tme ? tmn : tme;
       if (tx > tb) tx = tb;
       if (tx < t) tx = t;
-      const double hmin = r.dh >= 0.0 ? r.oh + t * r.dh : r.oh + tx * r.dh;
+      const double h_out = oh + tx * r.dh;
       // (Patches without a surface have the maximum -inf.)
-      if (hmin <= static_cast<double>(m0[static_cast<size_t>(i) * px_ + j]) + kGrazeTol) {
-        const double* p0 = nd + static_cast<size_t>(i) * stride + j;
+      if (std::min(h_in, h_out) <= static_cast<double>(m0[k])) {
+        const double* p0 = nd + i * stride + j;
         double c0, c1, c2, c3;
         if constexpr (kNear) {
           c0 = p0[0];
@@ -730,15 +746,18 @@ class Heightfield {
       if (tx >= tb) return false;
       if (tmn < tme) {
         i += r.sn;
+        k += dk_n;
         tmn += dtn;
         axis = 0;
       } else if (tme < tmn) {
         j += r.se;
+        k += r.se;
         tme += dte;
         axis = 1;
       } else {
         i += r.sn;
         j += r.se;
+        k += dk_n + r.se;
         tmn += dtn;
         tme += dte;
         axis = 0;
@@ -747,6 +766,7 @@ class Heightfield {
           static_cast<unsigned>(j) >= static_cast<unsigned>(px_))
         return false;
       t = tx;
+      h_in = h_out;
     }
     return false;
   }
@@ -773,6 +793,9 @@ class Heightfield {
     int lv = lstart;
     int bi = i0 >> lv, bj = j0 >> lv;
     double t = ta;
+    // The ray's height (less the graze tolerance) where it enters this block.
+    const double oh = r.oh - kGrazeTol;
+    double h_in = oh + t * r.dh;
     int axis = ta > 0.0 ? entry_axis_at(r, ta) : -1;
     const int an = r.sn > 0 ? 1 : 0, ae = r.se > 0 ? 1 : 0;
     for (int guard = 0; guard < 100'000'000; ++guard) {
@@ -782,15 +805,25 @@ class Heightfield {
       double tx = tn < te ? tn : te;
       if (tx > tb) tx = tb;
       if (tx < t) tx = t;
-      const double hmin = r.dh >= 0.0 ? r.oh + t * r.dh : r.oh + tx * r.dh;
+      const double h_out = oh + tx * r.dh;
       const Level& L = levels_[lv];
-      if (hmin <=
-          static_cast<double>(pyr_[L.offset + static_cast<size_t>(bi) * L.nx + bj]) + kGrazeTol) {
+      if (std::min(h_in, h_out) <=
+          static_cast<double>(pyr_[L.offset + static_cast<size_t>(bi) * L.nx + bj])) {
         if (lv > 0) {
           // Descend into the child block that holds the ray at t.
           --lv;
           const double inv_sc = inv_h_ / static_cast<double>(1 << lv);
           const Level& C = levels_[lv];
+          {
+            // The 2 x 2 children are read next, and their patches' nodes
+            // likely: ask for them all at once (cache misses overlap).
+            const int r0 = 2 * bi, r1 = std::min(2 * bi + 1, C.ny - 1), col = 2 * bj;
+            __builtin_prefetch(&pyr_[C.offset + static_cast<size_t>(r0) * C.nx + col]);
+            __builtin_prefetch(&pyr_[C.offset + static_cast<size_t>(r1) * C.nx + col]);
+            if (lv == 0)
+              for (int row = r0; row <= std::min(r0 + 2, ny_ - 1); ++row)
+                __builtin_prefetch(&nodes_[static_cast<size_t>(row) * nx_ + col]);
+          }
           const int ci = ifloor(((r.on + t * r.dn - pn0_) * inv_sc));
           const int cj = ifloor(((r.oe + t * r.de - pe0_) * inv_sc));
           bi = std::clamp(ci, 2 * bi, std::min(2 * bi + 1, C.ny - 1));
@@ -817,6 +850,7 @@ class Heightfield {
       }
       if (bi < 0 || bi >= L.ny || bj < 0 || bj >= L.nx) return false;
       t = tx;
+      h_in = h_out;
       // Ascend when the step left the parent block (the parent was not yet tested).
       if (lv < lstart && ((bi >> 1) != pi || (bj >> 1) != pj)) {
         ++lv;
@@ -1029,6 +1063,7 @@ class Heightfield {
   bool nearest_;
   int ny_ = 0, nx_ = 0, py_ = 0, px_ = 0;
   double n_center0_ = 0, e_center0_ = 0, pn0_ = 0, pe0_ = 0;
+  double pn1_ = 0, pe1_ = 0;  // the lattice's far edges
   bool extend_ = true;
   double out_value_ = kNaN;
   std::vector<double> nodes_;
