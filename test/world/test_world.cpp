@@ -45,6 +45,24 @@ double bumpy_elev(double n, double e) {
          12.0 * std::sin(0.13 * n + 0.07 * e);
 }
 
+// The bumpy bottom under undulating ice (35-45 m draft) with an open-water lead
+// (NODATA) across it, in the given interpolation.
+World bumpy_under_ice(Interpolation interp) {
+  AscGrid ice = sample(
+      40, 10.0, [](double n, double e) { return -(35.0 + 10.0 * std::sin(0.05 * n + 0.03 * e)); });
+  for (int r = 0; r < ice.nrows; ++r)
+    for (int c = 14; c < 18; ++c) ice.data[static_cast<size_t>(r) * ice.ncols + c] = std::nan("");
+  WorldOptions o;
+  o.interpolation = interp;
+  return World(sample(40, 10.0, bumpy_elev), ice, o);
+}
+
+// Whether p is in the water: above the bottom and below any ice.
+bool in_water(const World& w, const Vector3d& p) {
+  const auto ice = w.ice_depth_m(p.x(), p.y());
+  return p.z() < w.bottom_depth_m(p.x(), p.y()) && !(ice && p.z() <= *ice);
+}
+
 }  // namespace
 
 TEST(World, BilinearSurfaceMatchesSamplesAndInterpolates) {
@@ -231,23 +249,14 @@ TEST(World, RandomRaysNeverMissWhatAFineMarchFinds) {
 // The same check in nearest mode (vertical walls between cells) and with undulating ice
 // that has open-water leads (NODATA), where hits come from both surfaces.
 TEST(World, RandomRaysNearestModeAndIceAgainstFineMarch) {
-  AscGrid bottom = sample(40, 10.0, bumpy_elev);
-  AscGrid ice = sample(
-      40, 10.0, [](double n, double e) { return -(35.0 + 10.0 * std::sin(0.05 * n + 0.03 * e)); });
-  for (int r = 0; r < ice.nrows; ++r)
-    for (int c = 14; c < 18; ++c)
-      ice.data[static_cast<size_t>(r) * ice.ncols + c] = std::nan("");  // a lead
   for (const Interpolation interp : {Interpolation::kNearest, Interpolation::kBilinear}) {
-    WorldOptions o;
-    o.interpolation = interp;
-    const World w(bottom, ice, o);
+    const World w = bumpy_under_ice(interp);
     std::mt19937_64 rng(99);
     std::uniform_real_distribution<double> pos(20.0, 370.0), dep(30.0, 90.0), ang(-1.0, 1.0);
     int hits_bottom = 0, hits_ice = 0;
     for (int k = 0; k < 300; ++k) {
       const Vector3d o3(pos(rng), pos(rng), dep(rng));
-      const auto ice_here = w.ice_depth_m(o3.x(), o3.y());
-      if (o3.z() >= w.bottom_depth_m(o3.x(), o3.y()) || (ice_here && o3.z() <= *ice_here)) continue;
+      if (!in_water(w, o3)) continue;
       const Vector3d d = Vector3d(ang(rng), ang(rng), 0.8 * ang(rng)).normalized();
       const auto ex = w.cast_ray(o3, d, 50.0);
       const auto ref = auvsil::world::march_ray(w, o3, d, 50.0, 0.01);
@@ -271,15 +280,8 @@ TEST(World, RandomRaysNearestModeAndIceAgainstFineMarch) {
 // normal, same surface, in both interpolations and under ice, also from origins
 // on patch faces and corners (where the start patch depends on the direction).
 TEST(World, ShortAndLongRaysFindTheSameFirstHit) {
-  AscGrid bottom = sample(40, 10.0, bumpy_elev);
-  AscGrid ice = sample(
-      40, 10.0, [](double n, double e) { return -(35.0 + 10.0 * std::sin(0.05 * n + 0.03 * e)); });
-  for (int r = 0; r < ice.nrows; ++r)
-    for (int c = 14; c < 18; ++c) ice.data[static_cast<size_t>(r) * ice.ncols + c] = std::nan("");
   for (const Interpolation interp : {Interpolation::kBilinear, Interpolation::kNearest}) {
-    WorldOptions opt;
-    opt.interpolation = interp;
-    const World w(bottom, ice, opt);
+    const World w = bumpy_under_ice(interp);
     std::mt19937_64 rng(5);
     std::uniform_real_distribution<double> pos(60.0, 330.0), dep(30.0, 95.0), ang(-1.0, 1.0);
     std::uniform_int_distribution<int> face(6, 33);
@@ -288,8 +290,7 @@ TEST(World, ShortAndLongRaysFindTheSameFirstHit) {
       Vector3d o(pos(rng), pos(rng), dep(rng));
       if (k % 3 == 1) o.x() = 10.0 * face(rng);  // on a north/south patch face
       if (k % 3 == 2) o.y() = 10.0 * face(rng);  // on an east/west face (or a corner)
-      const auto ice_here = w.ice_depth_m(o.x(), o.y());
-      if (o.z() >= w.bottom_depth_m(o.x(), o.y()) || (ice_here && o.z() <= *ice_here)) continue;
+      if (!in_water(w, o)) continue;
       Vector3d d(ang(rng), ang(rng), ang(rng));
       if (k % 5 == 0) d.x() = 0.0;  // along an axis
       if (k % 7 == 0) d.y() = 0.0;
@@ -447,15 +448,8 @@ TEST(World, LeastDistancePrunedSearchMatchesDenseSampling) {
 
 // A hint (the closest point of an earlier query) only changes the order of the search.
 TEST(World, LeastDistanceHintDoesNotChangeTheResult) {
-  AscGrid bottom = sample(40, 10.0, bumpy_elev);
-  AscGrid ice = sample(
-      40, 10.0, [](double n, double e) { return -(35.0 + 10.0 * std::sin(0.05 * n + 0.03 * e)); });
-  for (int r = 0; r < ice.nrows; ++r)
-    for (int c = 14; c < 18; ++c) ice.data[static_cast<size_t>(r) * ice.ncols + c] = std::nan("");
   for (const Interpolation interp : {Interpolation::kBilinear, Interpolation::kNearest}) {
-    WorldOptions o;
-    o.interpolation = interp;
-    const World w(bottom, ice, o);
+    const World w = bumpy_under_ice(interp);
     std::mt19937_64 rng(17);
     std::uniform_real_distribution<double> pos(-20.0, 410.0), dep(30.0, 110.0), off(-8.0, 8.0);
     Vector3d near = Vector3d::Constant(std::nan(""));
