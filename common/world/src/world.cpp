@@ -131,9 +131,9 @@ class Heightfield {
     if (r.on > n_lo && r.on < n_hi && r.oe > e_lo && r.oe < e_hi && n1 > n_lo && n1 < n_hi &&
         e1 > e_lo && e1 < e_hi) {
       // The common case: both ends inside the lattice.
-      if (tmax * tmax * (r.du * r.du + r.dv * r.dv) <= 36.0) {
-        // Short (6 patches or less, as in inside()): a plain level-0 walk from the
-        // origin's patch. x0, y0 > 0 here, so truncation is floor (then clamped).
+      if (short_ray(r, tmax)) {
+        // Walk level 0 from the origin's patch straight away (inside() would
+        // too). x0, y0 > 0 here, so truncation is floor (then clamped).
         const double tl = std::min(1e-9, 0.5 * tmax);
         const int i0 = std::min(static_cast<int>(r.x0 + tl * r.du), py_ - 1);
         const int j0 = std::min(static_cast<int>(r.y0 + tl * r.dv), px_ - 1);
@@ -171,32 +171,24 @@ class Heightfield {
     Distance best;
     const double ph = zsign_ * p.z();
     const double hc = value(p.x(), p.y());
-    double best_d = max_search_m;
-    Eigen::Vector3d best_q(p.x(), p.y(), kNaN);
-    bool have = false;
+    // The nearest point so far: straight below (above, for ice), if there is a surface.
+    Nearest nb{max_search_m, Eigen::Vector3d(p.x(), p.y(), kNaN), false};
     if (!std::isnan(hc)) {
       if (ph < hc) {
         best.distance_m = -(hc - ph);
         best.closest_ned = Eigen::Vector3d(p.x(), p.y(), zsign_ * hc);
         return best;
       }
-      best_d = ph - hc;
-      best_q.z() = hc;
-      have = true;
+      nb = {ph - hc, Eigen::Vector3d(p.x(), p.y(), hc), true};
     }
     const double x = (p.x() - pn0_) * inv_h_, y = (p.y() - pe0_) * inv_h_;
-    Nearest nb{best_d, best_q, have};
     int skip_i = -1, skip_j = -1;
     if (near && near->allFinite()) {
       const double hx = (near->x() - pn0_) * inv_h_, hy = (near->y() - pe0_) * inv_h_;
       const int hi = std::clamp(ifloor(hx), 0, py_ - 1), hj = std::clamp(ifloor(hy), 0, px_ - 1);
       double c0, c1, c2, c3;
       const double st[2] = {hx - hi, hy - hj};
-      const double du = h_ * std::max({0.0, hi - x, x - (hi + 1)});
-      const double dv = h_ * std::max({0.0, hj - y, y - (hj + 1)});
-      const size_t k0 = static_cast<size_t>(hi) * px_ + hj;
-      const double dz = std::max({0.0, ph - pyr_[k0], pyr_min_[k0] - ph});
-      if (du * du + dv * dv + dz * dz < nb.d * nb.d && patch_inside(hi, hj, c0, c1, c2, c3) &&
+      if (block_bound2(0, hi, hj, x, y, ph) < nb.d * nb.d && patch_inside(hi, hj, c0, c1, c2, c3) &&
           (nearest_ || prism_bound2(c0, c1, c2, c3, x - hi, y - hj, ph) < nb.d * nb.d)) {
         evaluate(hi, hj, c0, c1, c2, c3, x - hi, y - hj, ph, nb, st);
         skip_i = hi;
@@ -231,12 +223,9 @@ class Heightfield {
         }
       }
     }
-    best_d = nb.d;
-    best_q = nb.q;
-    have = nb.have;
-    if (!have) return best;
-    best.distance_m = best_d;
-    best.closest_ned = Eigen::Vector3d(best_q.x(), best_q.y(), zsign_ * best_q.z());
+    if (!nb.have) return best;
+    best.distance_m = nb.d;
+    best.closest_ned = Eigen::Vector3d(nb.q.x(), nb.q.y(), zsign_ * nb.q.z());
     return best;
   }
 
@@ -323,11 +312,7 @@ class Heightfield {
         int nc = 0;
         const double d2 = nb.d * nb.d;
         auto test = [&](int i, int j) {
-          const double du = h_ * std::max({0.0, i - x, x - (i + 1)});
-          const double dv = h_ * std::max({0.0, j - y, y - (j + 1)});
-          const size_t k0 = static_cast<size_t>(i) * px_ + j;
-          const double dz = std::max({0.0, ph - pyr_[k0], pyr_min_[k0] - ph});
-          const double b2 = du * du + dv * dv + dz * dz;
+          const double b2 = block_bound2(0, i, j, x, y, ph);
           if (b2 >= d2 || (i == skip_i && j == skip_j)) return;
           int k = nc++;  // insertion sort by bound
           for (; k > 0 && cand[k - 1].b2 > b2; --k) cand[k] = cand[k - 1];
@@ -701,6 +686,11 @@ class Heightfield {
     return dn <= de ? 0 : 1;
   }
 
+  // A ray whose span [ta, tb] crosses 6 patches or less walks level 0 only.
+  static bool short_ray(const Ray& r, double span) {
+    return span * span * (r.du * r.du + r.dv * r.dv) <= 36.0;
+  }
+
   // Level-0 2D DDA (Amanatides & Woo, incremental crossings) for short rays:
   // patches whose maximum lies below the ray are skipped, the others get the
   // exact test (thesis 4.3). The ray's height is carried from patch to patch
@@ -740,8 +730,7 @@ class Heightfield {
           c2 = a01 - a00;
           c3 = a11 - a10 - a01 + a00;
         }
-        if (solve(r, quad(r, i, j, c0, c1, c2, c3, t), c1, c2, c3, t, tx - t, axis, hit))
-          return true;
+        if (patch_hit_c(r, i, j, c0, c1, c2, c3, t, tx, axis, hit)) return true;
       }
       if (tx >= tb) return false;
       if (tmn < tme) {
@@ -777,13 +766,13 @@ class Heightfield {
   bool inside(const Ray& r, double ta, double tb, Hit& hit) const {
     if (ta > tb) return false;
     const int top = static_cast<int>(levels_.size()) - 1;
-    const double len2_cells = (tb - ta) * (tb - ta) * (r.dn * r.dn + r.de * r.de) * inv_h_ * inv_h_;
     int lstart = 0;
-    const double len_cells = len2_cells > 36.0 ? std::sqrt(len2_cells) : 0.0;
-    if (len_cells > 6.0)
+    if (!short_ray(r, tb - ta)) {
+      const double len_cells = (tb - ta) * std::sqrt(r.du * r.du + r.dv * r.dv);
       while (lstart < top && lstart + 1 < kMaxLevels &&
              static_cast<double>(1 << lstart) < len_cells)
         ++lstart;
+    }
     const double tl = ta + std::min(1e-9, 0.5 * (tb - ta));
     const int i0 = std::clamp(ifloor(((r.on + tl * r.dn - pn0_) * inv_h_)), 0, py_ - 1);
     const int j0 = std::clamp(ifloor(((r.oe + tl * r.de - pe0_) * inv_h_)), 0, px_ - 1);
