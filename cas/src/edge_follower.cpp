@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <sstream>
 
 namespace auvsil::cas {
@@ -91,7 +92,7 @@ double edge_law(double yaw, Side side, double d, double d_rate, double ff_away, 
 }
 
 double edge_max_approach_rad(double d_perp_m, double u_mps, const CasParams& p) {
-  constexpr double kHalfPi = 1.5707963267948966;
+  constexpr double kHalfPi = std::numbers::pi / 2.0;
   const double room = d_perp_m - (p.critical_distance_m + p.trigger_margin_m);
   if (!(room > 0.0)) return 0.0;
   const double radius = u_mps / p.max_yaw_rate_radps;
@@ -189,7 +190,7 @@ double EdgeFollower::step(const SonarMeasurements& m, const VehicleState& s, dou
   if (have_yaw_) turned_rad_ += yaw - last_yaw_;
   last_yaw_ = yaw;
   have_yaw_ = true;
-  if (std::abs(turned_rad_) >= p.edge_max_turns * 2.0 * 3.14159265358979323846) orbiting_ = true;
+  if (std::abs(turned_rad_) >= p.edge_max_turns * 2.0 * std::numbers::pi) orbiting_ = true;
   if (g.waypoint_index != leg_index_ && !g.mission_complete) {
     // A new leg (the waypoint was reached or passed round the obstacle, or lies inside it,
     // ch. 13): while the edge is still alongside, go on round it towards the new leg's line,

@@ -7,6 +7,7 @@
 
 #include <yaml-cpp/yaml.h>
 #include <memory>
+#include <numbers>
 #include <optional>
 
 #include "auvsil/autopilot_ref_t.hpp"
@@ -151,7 +152,7 @@ class CasNode : public runtime::NodeBase {
     if (!n || !n.IsMap() || !n["fls"] || !n["fls"].IsMap()) return;
     if (const YAML::Node w = n["fls"]["beam_across_deg"]) {
       try {
-        p.fls_beam_across_rad = w.as<double>() * 3.14159265358979323846 / 180.0;
+        p.fls_beam_across_rad = w.as<double>() * std::numbers::pi / 180.0;
       } catch (const YAML::Exception&) {
         throw runtime::ConfigError(path + ": key fls.beam_across_deg must be a number");
       }
