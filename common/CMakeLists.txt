@@ -1,5 +1,5 @@
 # Shared libraries: node runtime, config loading, math, world model.
-foreach(part runtime config math world)
+foreach(part faults runtime config math world)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()

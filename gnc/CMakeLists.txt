@@ -4,7 +4,7 @@ add_library(auvsil_gnc_lib STATIC
   src/linear_model.cpp src/allocation.cpp src/autopilot.cpp src/guidance.cpp
   src/bottom_follower.cpp src/navigation.cpp)
 target_include_directories(auvsil_gnc_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(auvsil_gnc_lib PUBLIC auvsil_math Eigen3::Eigen)
+target_link_libraries(auvsil_gnc_lib PUBLIC auvsil_math auvsil_faults_lib Eigen3::Eigen)
 
 # Config loading (config/gnc/gnc.yaml) apart from the pure algorithms.
 add_library(auvsil_gnc_config STATIC src/gnc_config.cpp)

@@ -6,7 +6,7 @@ add_library(auvsil_sonar_lib STATIC src/sonar.cpp src/sonar_config.cpp src/fls_i
                              src/png_palette.cpp)
 target_include_directories(auvsil_sonar_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(auvsil_sonar_lib SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(auvsil_sonar_lib PUBLIC auvsil_world auvsil_math auvsil_lcmtypes auvsil_config
+target_link_libraries(auvsil_sonar_lib PUBLIC auvsil_world auvsil_math auvsil_lcmtypes auvsil_config auvsil_faults_lib
                                               ${OpenCV_LIBS} PkgConfig::ISAL)
 target_compile_options(auvsil_sonar_lib PRIVATE -O3)
 

@@ -136,9 +136,13 @@ cmd_run() {
   [[ -n $scenario ]] || { usage >&2; die "run: give a scenario file"; }
   [[ -f $scenario ]] || die "run: no scenario file '$scenario'"
   [[ $realtime -eq 1 && $host -eq 1 ]] && die "run: --realtime and --host do not go together"
-  [[ -n $faults && $host -eq 1 ]] && die "run: --faults needs separate processes (drop --host)"
   scenario=$(cd "$(dirname "$scenario")" && pwd)/$(basename "$scenario")
   ensure_built
+  if [[ -n $faults ]]; then
+    # Every fault is checked before anything starts: a bad one is a clear error, not a run.
+    local fault_check
+    fault_check=$("$BIN/auvsil_faults" --log "$faults" --check 2>&1) || die "run: --faults: $fault_check"
+  fi
   local name cas_enabled
   name=$(scenario_field "$scenario" name) || die "run: bad scenario"
   [[ -n $max_time ]] || max_time=$(scenario_field "$scenario" max_time_s)
@@ -156,6 +160,7 @@ cmd_run() {
   if [[ $host -eq 1 ]]; then
     local host_args=(--scenario "$scenario" --log "$out/run.lcmlog" --max-time-s "$max_time" --summary "$out/clock.json")
     [[ $no_cas -eq 1 ]] && host_args+=(--no-cas)
+    [[ -n $faults ]] && host_args+=(--faults "$faults")
     "$BIN/auvsil_host" "${host_args[@]}" >"$out/logs/host.log" 2>&1 &
     CLOCK_PID=$!
     wait "$CLOCK_PID"
@@ -256,11 +261,14 @@ except (ValueError, KeyError):
 import json, sys
 m = json.load(open(sys.argv[1]))
 s = json.loads(sys.argv[2])
+def num(key, default=float("nan")):  # a metric may be null (e.g. a run that barely ran)
+    v = m.get(key)
+    return default if v is None else float(v)
 print(f"{m.get('scenario')}: {s.get('status')} ({s.get('reason')}); completed={m.get('completed')} "
-      f"collided={m.get('collided')} min_clearance={m.get('min_clearance_m', float('nan')):.1f} m "
-      f"critical_violation={m.get('critical_violation_s', 0):.1f} s; "
-      f"sim {m.get('sim_time_s', 0):.0f} s in {m.get('wall_time_s', 0):.1f} s "
-      f"({m.get('rt_factor', 0):.1f}x); {sys.argv[3]}")
+      f"collided={m.get('collided')} min_clearance={num('min_clearance_m'):.1f} m "
+      f"critical_violation={num('critical_violation_s', 0):.1f} s; "
+      f"sim {num('sim_time_s', 0):.0f} s in {num('wall_time_s', 0):.1f} s "
+      f"({num('rt_factor', 0):.1f}x); {sys.argv[3]}")
 EOF
   [[ $clock_rc -eq 0 ]] || { echo "sil.sh: the run did not finish normally: $status_json" >&2; return 1; }
   return 0

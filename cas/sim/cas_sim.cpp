@@ -127,12 +127,12 @@ int main(int argc, char** argv) {
         gnc::AltimeterReading ar;
         ar.t_s = t;
         ar.max_range_m = msg.max_range_m;
-        ar.vertical_valid = msg.vertical_altimeter_hit > 0;
-        ar.vertical_no_return = msg.vertical_altimeter_hit == 0;
+        ar.vertical_valid = msg.vertical_altimeter_status > 0;
+        ar.vertical_no_return = msg.vertical_altimeter_status == 0;
         ar.vertical_m = msg.vertical_altimeter_m;
-        ar.forward_valid = msg.forward_altimeter_hit > 0;
+        ar.forward_valid = msg.forward_altimeter_status > 0;
         ar.forward_m = msg.forward_altimeter_m;
-        ar.fls_valid = msg.fls_hit[22] > 0;
+        ar.fls_valid = msg.fls_status[22] > 0;
         ar.fls_m = msg.fls_m[22];
         ar.fls_elevation_rad = msg.fls_beam_angle_rad[22];
         bf.measure(ar, nav);

@@ -165,34 +165,80 @@ CasOutput CollisionAvoidance::step(int64_t now_us, const VehicleState& state_in,
   ref.min_depth_m = min_depth;
   const bool sonar_lost = t - last_usable_s_ > p_.sonar_loss_grace_s;
 
-  // ---- safe hold --------------------------------------------------------------------------
+  // ---- input watchdogs and fail-safe reactions (health.hpp, docs/faults.md) ----------------
+  health_.update(t, state_in, guidance_in, m, p_);
+  const unsigned hf = health_.faults() | (sonar_lost ? kSonarLost : 0u);
+  const bool nav_bad = (hf & (kStateLost | kNavFrozen)) != 0;
+  const bool guidance_bad = (hf & kGuidanceLost) != 0;
   const bool blind_ok =
       mode_ == Mode::kReflexive && (reflexive_.phase() == ReflexivePhase::kTurnAway ||
                                     reflexive_.phase() == ReflexivePhase::kBacktrack);
-  if (sonar_lost && !blind_ok && mode_ != Mode::kSafeHold) {
+  // The most serious reaction wanted now; a more serious one overrides the one in force.
+  const Reaction want = nav_bad                   ? Reaction::kNavLost
+                        : guidance_bad            ? Reaction::kGuidanceLost
+                        : sonar_lost && !blind_ok ? Reaction::kSonarLost
+                                                  : Reaction::kNone;
+  const bool in_hold = mode_ == Mode::kSafeHold;
+  if (want != Reaction::kNone &&
+      (!in_hold || static_cast<int>(want) < static_cast<int>(reaction_))) {
     hold_yaw_ = last_yaw_out_;
-    const bool climb = p_.safe_hold_climb_without_ice && !ice_.ever_detected();
+    const bool climb =
+        want == Reaction::kSonarLost && p_.safe_hold_climb_without_ice && !ice_.ever_detected();
     hold_depth_ = climb ? min_depth : std::max(s.depth_m, min_depth);
     edge_.stop();
     reflexive_.cancel();
-    std::string why =
-        !frame ? "no sonar data"
-               : (!m.fresh ? "sonar data stale (" + fmt(m.age_s) + " s)" : "sonar data invalid");
-    why += climb ? ": holding heading, climbing to the depth limit (open water)"
-                 : ": holding heading and depth (under ice: no climb)";
+    std::string why;
+    if (want == Reaction::kNavLost) {
+      why = std::string(hf & kNavFrozen ? "navigation frozen" : "navigation lost") +
+            ": holding level pitch and heading at " + fmt(p_.safe_speed_mps) +
+            " m/s; the mission ends after " + fmt(p_.nav_lost_abort_s) + " s";
+    } else if (want == Reaction::kGuidanceLost) {
+      why = "guidance lost: holding heading and depth at " + fmt(p_.safe_speed_mps) + " m/s";
+    } else {
+      why = !frame
+                ? "no sonar data"
+                : (!m.fresh ? "sonar data stale (" + fmt(m.age_s) + " s)" : "sonar data invalid");
+      why += climb ? ": holding heading, climbing to the depth limit (open water)"
+                   : ": holding heading and depth (under ice: no climb)";
+    }
+    if (!in_hold || reaction_ != want) hold_since_s_ = t;
+    reaction_ = want;
     enter(Mode::kSafeHold, t, why);
   }
   if (mode_ == Mode::kSafeHold) {
-    if (!sonar_lost && usable_since_s_ >= 0.0 && t - usable_since_s_ >= p_.sonar_recover_dwell_s) {
-      enter(Mode::kTransit, t, "sonar recovered");
+    const bool recovered = !nav_bad && !guidance_bad && !sonar_lost && usable_since_s_ >= 0.0 &&
+                           t - usable_since_s_ >= p_.sonar_recover_dwell_s &&
+                           health_.clear_for_s(t) >= p_.sonar_recover_dwell_s;
+    const bool sonar_only = reaction_ == Reaction::kSonarLost;
+    if (recovered ||
+        (sonar_only && !sonar_lost && usable_since_s_ >= 0.0 &&
+         t - usable_since_s_ >= p_.sonar_recover_dwell_s && !nav_bad && !guidance_bad)) {
+      enter(Mode::kTransit, t, sonar_only ? "sonar recovered" : "inputs recovered");
+      reaction_ = Reaction::kNone;
     } else {
-      hold_depth_ = std::max(hold_depth_, min_depth);
-      ref.vertical = Vertical::kDepth;
-      ref.depth_ref_m = hold_depth_;
-      ref.pitch_ref_rad = 0.0;
+      ref.speed_ref_mps = std::min(g.speed_ref_mps, p_.safe_speed_mps);
       ref.priority = Priority::kPitchYaw;
+      if (reaction_ == Reaction::kNavLost) {
+        // The position and depth cannot be trusted: level pitch (never a climb to the
+        // surface under ice), the last heading, slow; end the mission if it does not recover.
+        ref.vertical = Vertical::kPitch;
+        ref.pitch_ref_rad = 0.0;
+        ref.abort_mission = t - hold_since_s_ >= p_.nav_lost_abort_s;
+      } else {
+        hold_depth_ = std::max(hold_depth_, min_depth);
+        ref.vertical = Vertical::kDepth;
+        ref.depth_ref_m = hold_depth_;
+        ref.pitch_ref_rad = 0.0;
+      }
       finish(hold_yaw_, false);
     }
+  }
+  // Both altimeters lost (the FLS still usable): the bottom follower has no altitude, so
+  // the depth at the loss is held; the FLS triggers stay active (applied in transit below).
+  if (hf & kAltimetersLost) {
+    if (hold_depth_alt_m_ < 0.0) hold_depth_alt_m_ = s.depth_m;
+  } else {
+    hold_depth_alt_m_ = -1.0;
   }
 
   // ---- mode logic (table 10.5) --------------------------------------------------------
@@ -286,6 +332,10 @@ CasOutput CollisionAvoidance::step(int64_t now_us, const VehicleState& state_in,
       ref.vertical = dive_limited_ ? Vertical::kPitch : Vertical::kAltitude;  // gnc's bottom
       ref.pitch_ref_rad = dive_limited_ ? std::max(g.pitch_ref_rad, -lim) : g.pitch_ref_rad;
       ref.priority = Priority::kRoll;  // follower, never above min_depth_m
+      if (hold_depth_alt_m_ >= 0.0) {  // altimeters lost: hold depth instead
+        ref.vertical = Vertical::kDepth;
+        ref.depth_ref_m = std::max(hold_depth_alt_m_, min_depth);
+      }
       finish(los_yaw(), true);
       break;
     }
@@ -360,6 +410,16 @@ CasOutput CollisionAvoidance::step(int64_t now_us, const VehicleState& state_in,
   st.edge_follow_count = edge_count_;
   st.skipped_waypoint = skipped_waypoint_;
   st.sonar_valid = m.usable;
+  st.input_faults = input_fault_names(hf);
+  st.rejected_inputs = health_.rejected();
+  if (mode_ == Mode::kSafeHold) {
+    st.reaction = reaction_ == Reaction::kNavLost        ? "nav_lost_hold"
+                  : reaction_ == Reaction::kGuidanceLost ? "guidance_lost_hold"
+                                                         : "sonar_lost_hold";
+    if (ref.abort_mission) st.reaction = "mission_abort";
+  } else if (hold_depth_alt_m_ >= 0.0 && mode_ == Mode::kTransit) {
+    st.reaction = "altimeters_lost_depth_hold";
+  }
   return out;
 }
 

@@ -85,6 +85,12 @@ void CasParams::validate() const {
   check("sonar_min_valid_fls_fraction", sonar_min_valid_fls_fraction, 0.0, 1.0);
   check("sonar_loss_grace_s", sonar_loss_grace_s, 0.0, 60.0);
   check("sonar_recover_dwell_s", sonar_recover_dwell_s, 0.0, 60.0);
+  check("state_max_age_s", state_max_age_s, 0.05, 60.0);
+  check("guidance_max_age_s", guidance_max_age_s, 0.15, 60.0);
+  check("nav_frozen_s", nav_frozen_s, 0.1, 600.0);
+  check("altimeter_loss_s", altimeter_loss_s, 0.0, 600.0);
+  check("safe_speed_mps", safe_speed_mps, 0.3, 5.0);
+  check("nav_lost_abort_s", nav_lost_abort_s, 0.0, 3600.0);
   check("max_valid_range_m", max_valid_range_m, 1.0, 1e5);
   for (double v : fls_mount_body_m) check("fls_mount_body_m", v, -20.0, 20.0);
   check_deg("fls_beam_across_deg", fls_beam_across_rad, 0.0, pi / 2);

@@ -112,6 +112,12 @@ const std::vector<Key>& keys() {
       CAS_D(sonar_loss_grace_s),
       CAS_D(sonar_recover_dwell_s),
       CAS_B(safe_hold_climb_without_ice),
+      CAS_D(state_max_age_s),
+      CAS_D(guidance_max_age_s),
+      CAS_D(nav_frozen_s),
+      CAS_D(altimeter_loss_s),
+      CAS_D(safe_speed_mps),
+      CAS_D(nav_lost_abort_s),
       CAS_D(max_valid_range_m),
       {"fls_mount_body_m",
        [](const YAML::Node& n, CasParams& p) {

@@ -12,15 +12,15 @@ Range validate_range(const RawRange& raw, double max_range_m, double max_valid_r
   const bool max_ok =
       std::isfinite(max_range_m) && max_range_m > 0.0 && max_range_m <= max_valid_range_m;
   if (!max_ok) return r;
-  if (raw.hit != static_cast<int8_t>(Hit::kNone) && raw.hit != static_cast<int8_t>(Hit::kBottom) &&
-      raw.hit != static_cast<int8_t>(Hit::kIce)) {
-    return r;  // HIT_INVALID or garbage
+  if (raw.status != static_cast<int8_t>(Status::kNoEcho) &&
+      raw.status != static_cast<int8_t>(Status::kValid)) {
+    return r;  // STATUS_INVALID or garbage
   }
   if (!std::isfinite(raw.range_m) || raw.range_m < 0.0 || raw.range_m > 1.01 * max_range_m) {
     return r;
   }
   r.valid = true;
-  r.echo = raw.hit != static_cast<int8_t>(Hit::kNone) && raw.range_m < max_range_m;
+  r.echo = raw.status != static_cast<int8_t>(Status::kNoEcho) && raw.range_m < max_range_m;
   r.range_m = r.echo ? raw.range_m : max_range_m;
   return r;
 }

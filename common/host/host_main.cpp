@@ -10,6 +10,7 @@
 #include "auvsil/gnc/gnc_node.hpp"
 #include "auvsil/plant/plant_node.hpp"
 #include "auvsil/runtime/cli.hpp"
+#include "auvsil/runtime/fault_replayer.hpp"
 #include "auvsil/runtime/host.hpp"
 #include "auvsil/sensors/sonar_node.hpp"
 
@@ -27,6 +28,7 @@ int main(int argc, char** argv) {
       {"scenario", "FILE", "scenario YAML (required)"},
       {"no-cas", "", "run without the collision avoidance system (gnc feeds its own guidance)"},
       {"log", "FILE", "write every message to this LCM log"},
+      {"faults", "LOG", "replay this fault log into the run (python -m auvsil.faults)"},
       {"max-time-s", "S", "simulated time limit (default: the scenario's max_time_s)"},
       {"speed", "S", "pace simulated/wall time; 0 = as fast as possible (default 0)"},
       {"summary", "FILE", "write the run summary JSON there too"},
@@ -64,9 +66,11 @@ int main(int argc, char** argv) {
     nodes.push_back(sensors::make_sonar_node());
     nodes.push_back(gnc::make_gnc_node(no_cas));
     if (!no_cas) nodes.push_back(cas::make_cas_node());
+    if (args.count("faults")) nodes.push_back(runtime::make_fault_replayer());
     for (auto& n : nodes) {
       auto a = node_args;
       if (n->name() == "gnc" && no_cas) a["no-cas"] = "true";
+      if (n->name() == "faults") a["log"] = args.at("faults");
       n->configure(a);
     }
   } catch (const std::exception& e) {

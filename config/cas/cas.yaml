@@ -85,6 +85,14 @@ sonar_min_valid_fls_fraction: 0.5
 sonar_loss_grace_s: 0.5
 sonar_recover_dwell_s: 1.0
 safe_hold_climb_without_ice: true
+
+# ---- input watchdogs and fail-safe reactions (docs/faults.md) ----------------------------
+state_max_age_s: 0.5        # STATE_EST older than this: navigation lost
+guidance_max_age_s: 0.5     # GUIDANCE older than this: guidance lost
+nav_frozen_s: 2.0           # the same position this long while the estimate says it moves: frozen
+altimeter_loss_s: 2.0       # both altimeters invalid this long: hold depth, FLS triggers stay
+safe_speed_mps: 1.0         # surge speed while any fail-safe reaction holds
+nav_lost_abort_s: 20.0      # navigation lost this long: the CAS ends the mission (never surfaces)
 max_valid_range_m: 1000.0
 fls_mount_body_m: [2.2, 0.0, 0.1]   # FLS mount (body frame); the node takes it from sensors/sonar.yaml when there
 fls_beam_across_deg: 15.0          # FLS beam width across the fan; the node takes it from sensors/sonar.yaml too

@@ -17,6 +17,11 @@ navigation:               # ideal navigation: truth + optional seeded noise and 
     velocity_mps: 0.0
     rate_degps: 0.0
 
+watchdog:                 # input watchdogs and fail-safe reactions (docs/faults.md)
+  autopilot_ref_max_age_s: 1.0  # older AUTOPILOT_REF: own guidance, never above the CAS's last depth limit
+  nav_frozen_s: 2.0       # estimate at one place this long while it says it moves: frozen
+  safe_speed_mps: 1.0     # frozen estimate: neutral fins (the hull's own stability) at this speed
+
 guidance:                 # LOS, thesis ch. 6
   lookahead_m: 15.0       # aiming point ahead (6.2)
   acceptance_radius_m: 10.0

@@ -6,12 +6,15 @@
 //          AUTOPILOT_REF (10 Hz, required unless --no-cas) -> the autopilot's references
 // Outputs: STATE_EST (50 Hz), ACTUATOR_CMD (50 Hz), GUIDANCE (10 Hz, every 5th step).
 // gnc uses its own navigation output (STATE_EST) internally; it never controls from truth.
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <iostream>
 #include <memory>
 #include <numbers>
 #include <optional>
+
+#include <Eigen/Core>
 
 #include "auvsil/actuator_cmd_t.hpp"
 #include "auvsil/autopilot_ref_t.hpp"
@@ -86,22 +89,52 @@ void msg_from_nav(const NavState& n, vehicle_state_t& m) {
   m.current_east_mps = 0.0;
 }
 
-AltimeterReading reading_from_msg(const sonar_ranges_t& m, double vertical_mount_z_m) {
-  (void)vertical_mount_z_m;
+// Bottom echoes by geometry (SONAR_RANGES carries no label): the vertical altimeter looks
+// straight down, the forward one 45 deg down (table 4.1); an altimeter echo counts while
+// its line of sight points at least kMinDepression below the horizon. The FLS centre beam
+// counts when it looks down, or when the fan below it traces a bottom profile
+// (fls_beam_sees_bottom): a rising slope ahead counts, ice above does not.
+constexpr double kMinDepressionRad = 5.0 * std::numbers::pi / 180.0;
+constexpr int kFlsCentreBeam = 22;  // of 45
+// FLS fan profile: the beams are 15 deg wide across the fan, so on rugged ground a higher
+// beam may echo off a slope to the side a little nearer than a lower one; only a clear
+// overhang is taken as ice.
+constexpr double kOverhangToleranceM = 5.0;
+
+AltimeterReading reading_from_msg(const sonar_ranges_t& m, const NavState& est,
+                                  double forward_depression_rad) {
   AltimeterReading r;
+  const auto down = [&](double el) {
+    return line_points_down(el, est.roll_rad, est.pitch_rad, kMinDepressionRad);
+  };
   r.t_s = 1e-6 * static_cast<double>(m.utime);
   r.max_range_m = std::isfinite(m.max_range_m) && m.max_range_m > 0 ? m.max_range_m : 50.0;
-  r.vertical_valid = m.vertical_altimeter_hit == sonar_ranges_t::HIT_BOTTOM &&
-                     std::isfinite(m.vertical_altimeter_m) && m.vertical_altimeter_m >= 0.0;
-  r.vertical_no_return = m.vertical_altimeter_hit == sonar_ranges_t::HIT_NONE;
+  r.vertical_valid = m.vertical_altimeter_status == sonar_ranges_t::STATUS_VALID &&
+                     std::isfinite(m.vertical_altimeter_m) && m.vertical_altimeter_m >= 0.0 &&
+                     down(-0.5 * std::numbers::pi);
+  r.vertical_no_return = m.vertical_altimeter_status == sonar_ranges_t::STATUS_NO_ECHO;
   r.vertical_m = m.vertical_altimeter_m;
-  r.forward_valid = m.forward_altimeter_hit == sonar_ranges_t::HIT_BOTTOM &&
-                    std::isfinite(m.forward_altimeter_m) && m.forward_altimeter_m > 0.0;
+  r.forward_valid = m.forward_altimeter_status == sonar_ranges_t::STATUS_VALID &&
+                    std::isfinite(m.forward_altimeter_m) && m.forward_altimeter_m > 0.0 &&
+                    (down(-forward_depression_rad) || r.vertical_valid);
   r.forward_m = m.forward_altimeter_m;
   if (m.fls_configuration == sonar_ranges_t::FLS_VERTICAL) {
-    const int c = 22;  // centre of 45 beams
-    r.fls_valid = m.fls_hit[c] == sonar_ranges_t::HIT_BOTTOM && std::isfinite(m.fls_m[c]) &&
-                  m.fls_m[c] > 0.0 && std::isfinite(m.fls_beam_angle_rad[c]);
+    // The fan in the vertical plane along the heading (thesis eq. 4.3.3 for each beam).
+    const Eigen::Matrix3d rbn =
+        math::rotation_body_to_ned(est.roll_rad, est.pitch_rad, est.yaw_rad);
+    const Eigen::Vector3d heading(std::cos(est.yaw_rad), std::sin(est.yaw_rad), 0.0);
+    std::array<FanEcho, 45> fan{};
+    for (int i = 0; i < 45; ++i) {
+      const double el = m.fls_beam_angle_rad[i], range = m.fls_m[i];
+      if (m.fls_status[i] != sonar_ranges_t::STATUS_VALID || !std::isfinite(range) ||
+          range <= 0.0 || !std::isfinite(el) || std::fabs(el) >= 1.6)
+        continue;
+      const Eigen::Vector3d p = rbn * Eigen::Vector3d(std::cos(el), 0.0, -std::sin(el)) * range;
+      fan[static_cast<size_t>(i)] = {true, p.dot(heading), -p.z()};
+    }
+    const int c = kFlsCentreBeam;
+    r.fls_valid =
+        fls_beam_sees_bottom(fan, c, kMinDepressionRad, kOverhangToleranceM, r.vertical_valid);
     r.fls_m = m.fls_m[c];
     r.fls_elevation_rad = m.fls_beam_angle_rad[c];
   }
@@ -196,8 +229,11 @@ class GncNode : public runtime::NodeBase {
       throw ConfigError(std::string("gnc: controller design failed: ") + e.what());
     }
     speed_ref_ = scenario_.start.speed_mps > 0.0 ? scenario_.start.speed_mps : cfg_.speed_ref_mps;
+    frozen_.emplace(cfg_.nav_frozen_s, 0.3);
     if (args.count("print-gains")) print_gains();
   }
+
+  faults::Owner fault_owner() const override { return faults::Owner::kGnc; }
 
   void step(const runtime::TickContext& ctx) override {
     const double t = ctx.t_s();
@@ -207,6 +243,7 @@ class GncNode : public runtime::NodeBase {
     if (truth_.has() && finite_truth(truth_.latest())) {
       NavState e = nav_->estimate(nav_from_msg(truth_.latest()));
       e.t_s = t;
+      e = nav_faults_.apply(faults(), ctx.utime_us, e);
       est = e;
       vehicle_state_t m{};
       msg_from_nav(e, m);
@@ -219,7 +256,9 @@ class GncNode : public runtime::NodeBase {
     }
     // ---- sonar -> bottom follower (each new sample once)
     if (est) {
-      for (const auto& m : sonar_.fresh()) bf_->measure(reading_from_msg(m, 0.0), *est);
+      for (const auto& m : sonar_.fresh())
+        bf_->measure(
+            reading_from_msg(m, *est, cfg_.bottom_follower.forward_altimeter_depression_rad), *est);
     }
     // ---- guidance
     LosOutput g = los_->last();
@@ -230,11 +269,18 @@ class GncNode : public runtime::NodeBase {
       std::cerr << "gnc: waypoint index " << ref_->latest().skip_waypoint_number - 1
                 << " declared unreachable by the CAS at t=" << t << " s: skipped\n";
     }
+    if (ref_ok && ref_->latest().abort_mission != 0 && !end_request()) {
+      std::cerr << "gnc: t=" << t << " s: the CAS aborts the mission (fail-safe)\n";
+      request_end("mission aborted by the CAS (fail-safe)");
+    }
+    if (ref_ok) last_cas_min_depth_m_ = std::max(0.0, ref_->latest().min_depth_m);
     if (est) g = los_->update(est->north_m, est->east_m, est->yaw_rad, dt);
     VerticalRequest own;
     own.mode = VerticalMode::kAltitude;
     own.altitude_ref_m = g.waypoint_index >= 0 ? g.altitude_ref_m : 20.0;
-    own.min_depth_m = 0.0;
+    // Without a usable AUTOPILOT_REF gnc flies its own guidance, but never above the last
+    // depth limit the CAS gave (the ice it saw is still there).
+    own.min_depth_m = last_cas_min_depth_m_;
     // ---- references
     AttitudeRef ref;
     ref.speed_mps = speed_ref_;
@@ -282,6 +328,18 @@ class GncNode : public runtime::NodeBase {
     for (int i = 0; i < 4; ++i) c.fin_cmd_rad[i] = have_cmd_ ? last_cmd_.fin_rad[i] : 0.0;
     c.propeller_cmd_rps = have_cmd_ ? last_cmd_.propeller_rps
                                     : speed_ref_ * autopilot_->config().propeller_rps_per_mps;
+    // Fail-safe: the autopilot cannot close its loops on a frozen estimate. Neutral fins
+    // leave the attitude to the hull's own stability (metacentric height), at a safe speed.
+    const bool frozen = est && frozen_->update(t, *est);
+    if (frozen) {
+      for (double& f : c.fin_cmd_rad) f = 0.0;
+      c.propeller_cmd_rps = cfg_.safe_speed_mps * autopilot_->config().propeller_rps_per_mps;
+    }
+    if (frozen != frozen_reported_) {
+      std::cerr << "gnc: t=" << t << " s: navigation estimate "
+                << (frozen ? "frozen: neutral fins at the safe speed" : "moving again") << "\n";
+      frozen_reported_ = frozen;
+    }
     cmd_.publish(c);
     // ---- GUIDANCE at 10 Hz
     if (steps_ % 5 == 0) {
@@ -315,10 +373,11 @@ class GncNode : public runtime::NodeBase {
                         std::isfinite(r.yaw_ref_rad) && std::isfinite(r.speed_ref_mps) &&
                         std::isfinite(r.depth_ref_m) && r.speed_ref_mps >= 0.0 &&
                         r.speed_ref_mps < 5.0;
-    const bool fresh = t - 1e-6 * static_cast<double>(r.utime) <= 1.0;
+    const bool fresh = t - 1e-6 * static_cast<double>(r.utime) <= cfg_.autopilot_ref_max_age_s;
     if ((!finite || !fresh) && !bad_ref_reported_) {
       std::cerr << "gnc: AUTOPILOT_REF "
-                << (finite ? "older than 1 s" : "with non-finite or out-of-range fields")
+                << (finite ? "older than autopilot_ref_max_age_s"
+                           : "with non-finite or out-of-range fields")
                 << " at t=" << t << " s: using gnc's own guidance until a good one arrives\n";
       bad_ref_reported_ = true;
     }
@@ -357,6 +416,10 @@ class GncNode : public runtime::NodeBase {
   std::optional<DepthController> depth_;
   std::optional<LosGuidance> los_;
   std::optional<IdealNavigation> nav_;
+  NavigationFaults nav_faults_;
+  double last_cas_min_depth_m_ = 0.0;
+  std::optional<FrozenEstimateDetector> frozen_;
+  bool frozen_reported_ = false;
   double speed_ref_ = 2.05;
   ActuatorDemand last_cmd_;
   bool have_cmd_ = false;

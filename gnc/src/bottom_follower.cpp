@@ -10,6 +10,32 @@
 
 namespace auvsil::gnc {
 
+bool fls_beam_sees_bottom(const std::array<FanEcho, 45>& fan, int beam, double min_depression_rad,
+                          double tol_m, bool bottom_below) {
+  const FanEcho& c = fan[static_cast<size_t>(beam)];
+  if (!c.echo) return false;
+  const double tan_min = std::tan(min_depression_rad);
+  auto below = [&](const FanEcho& e) { return -e.up_m >= tan_min * std::fabs(e.forward_m); };
+  if (below(c)) return true;
+  bool anchored = bottom_below;
+  double farthest = -1e300;
+  for (int i = 0; i <= beam; ++i) {
+    const FanEcho& e = fan[static_cast<size_t>(i)];
+    if (!e.echo) continue;
+    if (e.forward_m < farthest - tol_m) return false;  // an overhang below the beam
+    farthest = std::max(farthest, e.forward_m);
+    anchored = anchored || below(e);
+  }
+  return anchored;
+}
+
+bool line_points_down(double el, double roll, double pitch, double min_depression_rad) {
+  // NED down component of the body direction (cos el, 0, -sin el): row 3 of R_b^n (eq. 2.2.x).
+  const double down =
+      -std::sin(pitch) * std::cos(el) - std::cos(roll) * std::cos(pitch) * std::sin(el);
+  return down >= std::sin(min_depression_rad);
+}
+
 void bottom_follower_model(const PitchLoop& pl, double u0_mps, Eigen::Matrix3d& A,
                            Eigen::Vector3d& b) {
   // eq. 7.1.7: states [h theta_rel q], input theta_ref

@@ -45,7 +45,7 @@ OuterLoopDesign outer(const config::Node& n) {
 
 GncConfig parse_gnc_config(const config::Node& root) {
   root.only_keys({"rate_hz", "linearisation_speed_mps", "navigation", "guidance", "autopilot",
-                  "bottom_follower", "depth_controller"});
+                  "bottom_follower", "depth_controller", "watchdog"});
   GncConfig c;
   root.number_or("rate_hz", 50.0, 50.0, 50.0);
   c.u0_mps = root.number_or("linearisation_speed_mps", 2.0474, 0.5, 5.0);
@@ -54,6 +54,12 @@ GncConfig parse_gnc_config(const config::Node& root) {
     nav->only_keys({"noise_std", "bias"});
     if (auto s = nav->maybe_child("noise_std")) c.navigation.noise_std = nav_errors(*s, true);
     if (auto b = nav->maybe_child("bias")) c.navigation.bias = nav_errors(*b, false);
+  }
+  if (auto w = root.maybe_child("watchdog")) {
+    w->only_keys({"autopilot_ref_max_age_s", "nav_frozen_s", "safe_speed_mps"});
+    c.autopilot_ref_max_age_s = w->number_or("autopilot_ref_max_age_s", 1.0, 0.15, 60.0);
+    c.nav_frozen_s = w->number_or("nav_frozen_s", 2.0, 0.1, 600.0);
+    c.safe_speed_mps = w->number_or("safe_speed_mps", 1.0, 0.3, 3.0);
   }
   if (auto g = root.maybe_child("guidance")) {
     g->only_keys({"lookahead_m", "acceptance_radius_m", "integral", "integral_gain",

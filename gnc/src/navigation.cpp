@@ -50,4 +50,39 @@ NavState IdealNavigation::estimate(const NavState& truth) {
   return e;
 }
 
+NavState NavigationFaults::apply(const faults::Schedule& schedule, int64_t t_us,
+                                 const NavState& estimate) {
+  NavState e = estimate;
+  for (const char* target : {"nav_position", "nav_heading", "nav_depth"}) {
+    for (const faults::Fault* f : schedule.active(target, t_us)) {
+      const double since_s = 1e-6 * static_cast<double>(t_us - f->start_us);
+      const double k = f->kind == faults::Kind::kDrift ? since_s : 1.0;  // bias: a step
+      if (f->target == "nav_position") {
+        e.north_m += k * f->value;
+        e.east_m += k * f->value2;
+      } else if (f->target == "nav_heading") {
+        e.yaw_rad = math::wrap_pi(e.yaw_rad + k * f->value);
+      } else {
+        e.depth_m += k * f->value;
+      }
+    }
+  }
+  frozen_ = !schedule.active("nav", t_us).empty();  // kind freeze is the only one on "nav"
+  if (frozen_ && have_held_) {
+    NavState h = held_;
+    h.t_s = estimate.t_s;
+    return h;
+  }
+  held_ = e;
+  have_held_ = true;
+  return e;
+}
+
+bool FrozenEstimateDetector::update(double t, const NavState& e) {
+  const bool same = e.north_m == n_ && e.east_m == e_ && e.depth_m == d_;
+  since_s_ = same && std::fabs(e.u_mps) >= min_speed_ ? (since_s_ < 0.0 ? t : since_s_) : -1.0;
+  n_ = e.north_m, e_ = e.east_m, d_ = e.depth_m;
+  return since_s_ >= 0.0 && t - since_s_ >= after_s_;
+}
+
 }  // namespace auvsil::gnc

@@ -1,66 +1,64 @@
 #include "auvsil/plant/faults.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace auvsil::plant {
 
+namespace {
+constexpr const char* kTargets[5] = {"fin_top", "fin_bottom", "fin_port", "fin_starboard",
+                                     "propeller"};
+}
+
 int ActuatorFaults::target_index(const std::string& t) {
-  if (t == "fin_top") return 0;
-  if (t == "fin_bottom") return 1;
-  if (t == "fin_port") return 2;
-  if (t == "fin_starboard") return 3;
-  if (t == "propeller") return 4;
+  for (int i = 0; i < 5; ++i)
+    if (t == kTargets[i]) return i;
   return -1;
 }
 
-bool ActuatorFaults::apply(const std::string& target, int kind, double value, double start_s,
-                           double duration_s) {
-  const int i = target_index(target);
-  if (i < 0 || kind < 0 || kind > 5 || !std::isfinite(value) || !std::isfinite(duration_s)) {
-    return false;
-  }
-  ActuatorFault f;
-  f.kind = static_cast<FaultKind>(kind);
-  f.value = value;
-  f.until_s = duration_s > 0.0 ? start_s + duration_s : 0.0;
-  f_[static_cast<size_t>(i)] = f;
-  return true;
-}
-
-ActuatorCommand ActuatorFaults::filter(const ActuatorCommand& cmd, const PlantState& actual,
-                                       double t_s) {
+ActuatorCommand ActuatorFaults::filter(const faults::Schedule& schedule, int64_t t_us,
+                                       const ActuatorCommand& cmd, const PlantState& actual,
+                                       double dt_s) {
+  using faults::Kind;
   ActuatorCommand out = cmd;
+  active_mask_ = 0;
   for (size_t i = 0; i < 5; ++i) {
-    ActuatorFault& f = f_[i];
-    if (f.kind != FaultKind::kNone && f.until_s > 0.0 && t_s >= f.until_s) f = ActuatorFault{};
-    if (f.kind == FaultKind::kNone || f.kind == FaultKind::kNoise) continue;
     double& c = i < 4 ? out.fin_rad[i] : out.propeller_rps;
-    const double held = i < 4 ? actual.fin_rad[i] : 0.0;
-    switch (f.kind) {
-      case FaultKind::kDropout:
-        c = held;
-        break;
-      case FaultKind::kStuck:
-        c = f.value;
-        break;
-      case FaultKind::kBias:
-        c += f.value;
-        break;
-      case FaultKind::kScale:
-        c *= f.value;
-        break;
-      default:
-        break;
+    bool slew = false;
+    for (const faults::Fault* f : schedule.active(kTargets[i], t_us)) {
+      active_mask_ |= 1u << i;
+      switch (f->kind) {
+        case Kind::kDropout:
+          c = i < 4 ? actual.fin_rad[i] : 0.0;
+          break;
+        case Kind::kStuck:
+          c = f->value;
+          break;
+        case Kind::kBias:
+          c += f->value;
+          break;
+        case Kind::kScale:
+          c *= f->value;
+          break;
+        case Kind::kNoise:
+          c += f->value * faults::standard_normal(f->seed, static_cast<uint64_t>(t_us), i);
+          break;
+        case Kind::kRateLimit:
+          if (i < 4) {
+            if (!slewing_[i]) slewed_rad_[i] = actual.fin_rad[i];  // start from where it is
+            const double step = f->value * dt_s;
+            slewed_rad_[i] += std::clamp(c - slewed_rad_[i], -step, step);
+            c = slewed_rad_[i];
+            slew = true;
+          }
+          break;
+        default:
+          break;
+      }
     }
+    if (i < 4) slewing_[i] = slew;
   }
   return out;
-}
-
-bool ActuatorFaults::any_active() const {
-  for (const auto& f : f_) {
-    if (f.kind != FaultKind::kNone) return true;
-  }
-  return false;
 }
 
 }  // namespace auvsil::plant

@@ -5,7 +5,7 @@
 //  - A command with a NaN/inf/out-of-range value is rejected (the last valid one is held),
 //    counted and reported on stderr (at most every report_interval_s); a missing command
 //    for longer than node.stale_command_s is reported the same way.
-//  - FAULTS for fin_* and propeller are applied (see auvsil/plant/faults.hpp).
+//  - Faults on fin_* and propeller are applied over their window (auvsil/plant/faults.hpp).
 //  - Clearance is checked every step and published every 5th; a touch of bottom, ice or
 //    surface ends the run ("collided with bottom" / "collided with ice" / "collided with
 //    surface").
@@ -20,7 +20,6 @@
 #include "auvsil/actuator_cmd_t.hpp"
 #include "auvsil/clearance_t.hpp"
 #include "auvsil/config/scenario.hpp"
-#include "auvsil/fault_t.hpp"
 #include "auvsil/plant/clearance.hpp"
 #include "auvsil/plant/faults.hpp"
 #include "auvsil/plant/params.hpp"
@@ -35,7 +34,11 @@ namespace {
 
 class PlantNode : public runtime::NodeBase {
  public:
-  PlantNodeCounters counters() const { return {rejected_, stale_steps_, faults_applied_}; }
+  PlantNodeCounters counters() const {
+    return {rejected_, stale_steps_, fault_counters().accepted, fault_counters().rejected,
+            faulted_steps_};
+  }
+  faults::Owner fault_owner() const override { return faults::Owner::kPlant; }
 
  public:
   PlantNode()
@@ -45,8 +48,6 @@ class PlantNode : public runtime::NodeBase {
     cmd_in_ =
         &add_input<actuator_cmd_t>("ACTUATOR_CMD", 50.0, runtime::Need::kRequired,
                                    "fin angles and propeller rate to apply (held over the step)");
-    faults_in_ = &add_input<fault_t>("FAULTS", 0.0, runtime::Need::kLatest,
-                                     "actuator faults: fin_top/bottom/port/starboard, propeller");
     state_out_ = &add_output<vehicle_state_t>(
         "STATE_TRUTH", 50.0, "true state at t_k (NED, Euler ZYX, body velocities)");
     clear_out_ = &add_output<clearance_t>("CLEARANCE_TRUTH", 10.0,
@@ -122,15 +123,6 @@ class PlantNode : public runtime::NodeBase {
 
   void step(const runtime::TickContext& ctx) override {
     const double t = ctx.t_s();
-    for (const auto& f : faults_in_->fresh()) {
-      if (ActuatorFaults::target_index(f.target) < 0) continue;  // another node's fault
-      if (faults_.apply(f.target, f.kind, f.value, 1e-6 * static_cast<double>(f.utime),
-                        f.duration_s)) {
-        ++faults_applied_;
-      } else {
-        report(t, last_fault_report_, "ignored fault for " + f.target + " (bad kind or value)");
-      }
-    }
     if (cmd_in_->has()) {
       const auto& m = cmd_in_->latest();
       if (m.utime != last_cmd_utime_) {
@@ -161,7 +153,11 @@ class PlantNode : public runtime::NodeBase {
              "no ACTUATOR_CMD yet; holding fins 0 and the start propeller rate");
     }
     if (ctx.tick > 0) {
-      const ActuatorCommand applied = faults_.filter(last_valid_, plant_->state(), t);
+      // The command of the step that ends at t_k, with the faults active at its start.
+      const int64_t step_start_us = ctx.utime_us - ctx.step_period_us;
+      const ActuatorCommand applied = actuator_faults_.filter(faults(), step_start_us, last_valid_,
+                                                              plant_->state(), ctx.dt_s());
+      if (actuator_faults_.active_mask() != 0) ++faulted_steps_;
       plant_->advance(applied, ctx.dt_s());
     }
     publish_state(ctx);
@@ -227,19 +223,18 @@ class PlantNode : public runtime::NodeBase {
   }
 
   runtime::Input<actuator_cmd_t>* cmd_in_ = nullptr;
-  runtime::Input<fault_t>* faults_in_ = nullptr;
   runtime::Output<vehicle_state_t>* state_out_ = nullptr;
   runtime::Output<clearance_t>* clear_out_ = nullptr;
   VehicleParams params_;
   PlantNodeSettings settings_;
   std::unique_ptr<Plant> plant_;
   std::unique_ptr<ClearanceModel> clearance_;
-  ActuatorFaults faults_;
+  ActuatorFaults actuator_faults_;
   ActuatorCommand last_valid_;
   double start_rps_ = 0.0;
   int64_t last_cmd_utime_ = -1;
-  uint64_t rejected_ = 0, stale_steps_ = 0, faults_applied_ = 0;
-  double last_reject_report_ = -1, last_stale_report_ = -1, last_fault_report_ = -1;
+  uint64_t rejected_ = 0, stale_steps_ = 0, faulted_steps_ = 0;
+  double last_reject_report_ = -1, last_stale_report_ = -1;
   bool ended_ = false;
 };
 

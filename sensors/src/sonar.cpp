@@ -9,6 +9,7 @@
 #include "auvsil/math/rotation.hpp"
 #include "auvsil/runtime/errors.hpp"
 #include "auvsil/sonar_ranges_t.hpp"
+#include "auvsil/sonar_truth_t.hpp"
 
 namespace auvsil::sensors {
 namespace {
@@ -173,6 +174,8 @@ SonarReadings SonarModel::measure(const world::World& world, const Pose& pose,
     out.fls[b] = shortest_range(world, r, p, fls_[b], rmax);  // table 4.4
     out.fls_beam_angle_rad[b] = fls_angle_[b];
   }
+  out.truth = {out.vertical_altimeter, out.forward_altimeter, out.sss_port, out.sss_starboard,
+               out.fls};
   const NoiseConfig& n = config_.noise;
   if (n.enabled) {
     std::mt19937_64 rng(splitmix(n.seed ^ splitmix(noise_key)));
@@ -183,6 +186,7 @@ SonarReadings SonarModel::measure(const world::World& world, const Pose& pose,
       const double u = uni(rng), g = gauss(rng);
       if (u < n.dropout_probability) {
         ret = {rmax, ReturnKind::kInvalid};
+        ++out.noise_dropouts;
         return;
       }
       if (ret.kind == ReturnKind::kBottom || ret.kind == ReturnKind::kIce) {
@@ -199,22 +203,120 @@ SonarReadings SonarModel::measure(const world::World& world, const Pose& pose,
   return out;
 }
 
+namespace {
+int8_t status_of(ReturnKind k) {
+  if (k == ReturnKind::kInvalid) return sonar_ranges_t::STATUS_INVALID;
+  return is_echo(k) ? sonar_ranges_t::STATUS_VALID : sonar_ranges_t::STATUS_NO_ECHO;
+}
+int8_t hit_of(ReturnKind k) {
+  if (k == ReturnKind::kBottom) return sonar_truth_t::HIT_BOTTOM;
+  return k == ReturnKind::kIce ? sonar_truth_t::HIT_ICE : sonar_truth_t::HIT_NONE;
+}
+
+// One fault on one measured return (r) of a sonar with range rmax.
+void fault_return(const faults::Fault& f, int64_t t_us, uint64_t index, double rmax, Return& r) {
+  using faults::Kind;
+  const bool echo = is_echo(r.kind);
+  auto set_range = [&](double range_m) {  // an echo at range_m, or none beyond max range
+    if (!(range_m < rmax)) {
+      r = {rmax, ReturnKind::kNone};
+      return;
+    }
+    const ReturnKind k = echo ? r.kind : ReturnKind::kEcho;
+    r = {std::max(range_m, 0.0), k};
+  };
+  switch (f.kind) {
+    case Kind::kDropout:
+      r = {rmax, ReturnKind::kInvalid};
+      break;
+    case Kind::kMaxRange:
+      if (r.kind != ReturnKind::kInvalid) r = {rmax, ReturnKind::kNone};
+      break;
+    case Kind::kStuck:
+      r = {std::clamp(f.value, 0.0, rmax), ReturnKind::kEcho};
+      if (f.value >= rmax) r.kind = ReturnKind::kNone;
+      break;
+    case Kind::kBias:
+      if (echo) set_range(r.range_m + f.value);
+      break;
+    case Kind::kScale:
+      if (echo) set_range(r.range_m * f.value);
+      break;
+    case Kind::kNoise:
+      if (echo)
+        set_range(r.range_m +
+                  f.value * faults::standard_normal(f.seed, static_cast<uint64_t>(t_us), index));
+      break;
+    case Kind::kSpurious:  // a ghost in front of whatever is (or is not) there
+      if (r.kind != ReturnKind::kInvalid && f.value < rmax && (!echo || f.value < r.range_m))
+        r = {f.value, ReturnKind::kEcho};
+      break;
+    default:
+      break;
+  }
+}
+}  // namespace
+
+void apply_faults(const faults::Schedule& schedule, int64_t t_us, SonarReadings& s) {
+  if (schedule.empty()) return;
+  const double rmax = s.max_range_m;
+  const std::pair<const char*, Return*> singles[] = {{"vertical_altimeter", &s.vertical_altimeter},
+                                                     {"forward_altimeter", &s.forward_altimeter},
+                                                     {"sss_port", &s.sss_port},
+                                                     {"sss_starboard", &s.sss_starboard}};
+  uint64_t index = 0;
+  for (const auto& [target, ret] : singles) {
+    for (const faults::Fault* f : schedule.active(target, t_us)) {
+      fault_return(*f, t_us, index, rmax, *ret);
+      ++s.faulted_returns;
+    }
+    ++index;
+  }
+  for (const faults::Fault* f : schedule.active("fls", t_us)) {
+    for (int b = 0; b < kFlsBeams; ++b) {
+      if (!f->covers_beam(b)) continue;
+      fault_return(*f, t_us, index + static_cast<uint64_t>(b), rmax, s.fls[static_cast<size_t>(b)]);
+      ++s.faulted_returns;
+    }
+  }
+}
+
 void to_message(const SonarReadings& s, sonar_ranges_t& msg) {
   msg.max_range_m = s.max_range_m;
   msg.vertical_altimeter_m = s.vertical_altimeter.range_m;
-  msg.vertical_altimeter_hit = static_cast<int8_t>(s.vertical_altimeter.kind);
+  msg.vertical_altimeter_status = status_of(s.vertical_altimeter.kind);
   msg.forward_altimeter_m = s.forward_altimeter.range_m;
-  msg.forward_altimeter_hit = static_cast<int8_t>(s.forward_altimeter.kind);
+  msg.forward_altimeter_status = status_of(s.forward_altimeter.kind);
   msg.sss_port_m = s.sss_port.range_m;
-  msg.sss_port_hit = static_cast<int8_t>(s.sss_port.kind);
+  msg.sss_port_status = status_of(s.sss_port.kind);
   msg.sss_starboard_m = s.sss_starboard.range_m;
-  msg.sss_starboard_hit = static_cast<int8_t>(s.sss_starboard.kind);
+  msg.sss_starboard_status = status_of(s.sss_starboard.kind);
   msg.fls_configuration = static_cast<int8_t>(s.fls_configuration);
   for (int b = 0; b < kFlsBeams; ++b) {
     msg.fls_m[b] = s.fls[b].range_m;
-    msg.fls_hit[b] = static_cast<int8_t>(s.fls[b].kind);
+    msg.fls_status[b] = status_of(s.fls[b].kind);
     msg.fls_beam_angle_rad[b] = s.fls_beam_angle_rad[b];
   }
+}
+
+void to_truth_message(const SonarReadings& s, sonar_truth_t& msg) {
+  const SonarReturns& t = s.truth;
+  msg.max_range_m = s.max_range_m;
+  msg.vertical_altimeter_m = t.vertical_altimeter.range_m;
+  msg.vertical_altimeter_hit = hit_of(t.vertical_altimeter.kind);
+  msg.forward_altimeter_m = t.forward_altimeter.range_m;
+  msg.forward_altimeter_hit = hit_of(t.forward_altimeter.kind);
+  msg.sss_port_m = t.sss_port.range_m;
+  msg.sss_port_hit = hit_of(t.sss_port.kind);
+  msg.sss_starboard_m = t.sss_starboard.range_m;
+  msg.sss_starboard_hit = hit_of(t.sss_starboard.kind);
+  for (int b = 0; b < kFlsBeams; ++b) {
+    msg.fls_m[b] = t.fls[b].range_m;
+    msg.fls_hit[b] = hit_of(t.fls[b].kind);
+  }
+  msg.faulted_returns = s.faulted_returns;
+  msg.noise_dropouts = s.noise_dropouts;
+  msg.spurious_echoes = 0;
 }
 
 }  // namespace auvsil::sensors

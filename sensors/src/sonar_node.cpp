@@ -11,6 +11,7 @@
 #include "auvsil/sensors/sonar.hpp"
 #include "auvsil/sonar_image_t.hpp"
 #include "auvsil/sonar_ranges_t.hpp"
+#include "auvsil/sonar_truth_t.hpp"
 #include "auvsil/vehicle_state_t.hpp"
 #include "auvsil/world/scenario_world.hpp"
 
@@ -41,7 +42,11 @@ class SonarNode : public runtime::NodeBase {
             "STATE_TRUTH", 50.0, runtime::Need::kRequired,
             "vehicle pose (NED position, Euler angles) that places the sonars")),
         ranges_(add_output<sonar_ranges_t>(
-            "SONAR_RANGES", 10.0, "ranges [m] and hit kinds of all five sonars (max 50 m)")),
+            "SONAR_RANGES", 10.0,
+            "ranges [m] and echo status of all five sonars (max 50 m), with noise and faults")),
+        truth_(add_output<sonar_truth_t>(
+            "SONAR_TRUTH", 10.0,
+            "truth only (logger, metrics, plots): noise-free ranges and what each sonar hit")),
         image_(add_output<sonar_image_t>("FLS_IMAGE", 5.0,
                                          "FLS fan picture (PNG) with its geometry")) {}
 
@@ -79,8 +84,11 @@ class SonarNode : public runtime::NodeBase {
     }
   }
 
+  faults::Owner fault_owner() const override { return faults::Owner::kSonar; }
+
   void step(const runtime::TickContext& ctx) override {
     sonar_ranges_t msg{};
+    sonar_truth_t truth{};
     std::optional<Pose> pose;
     if (state_.has()) {
       const vehicle_state_t& s = state_.latest();
@@ -91,7 +99,10 @@ class SonarNode : public runtime::NodeBase {
         pose = p;
     }
     if (pose) {
-      to_message(model_->measure(*world_, *pose, static_cast<uint64_t>(ctx.utime_us)), msg);
+      SonarReadings r = model_->measure(*world_, *pose, static_cast<uint64_t>(ctx.utime_us));
+      apply_faults(faults(), ctx.utime_us, r);
+      to_message(r, msg);
+      to_truth_message(r, truth);
     } else {
       SonarReadings none;
       none.max_range_m = cfg_.sonar.max_range_m;
@@ -103,9 +114,15 @@ class SonarNode : public runtime::NodeBase {
         none.fls[b] = {none.max_range_m, ReturnKind::kInvalid};
         none.fls_beam_angle_rad[b] = model_->fls_beam_angle_rad(b);
       }
+      for (Return* r : {&none.truth.vertical_altimeter, &none.truth.forward_altimeter,
+                        &none.truth.sss_port, &none.truth.sss_starboard})
+        *r = {none.max_range_m, ReturnKind::kNone};
+      for (Return& r : none.truth.fls) r = {none.max_range_m, ReturnKind::kNone};
       to_message(none, msg);
+      to_truth_message(none, truth);
     }
     ranges_.publish(msg);
+    truth_.publish(truth);
     if (imager_ && pose && (steps_ % 2 == 0)) {
       imager_->render(*world_, *pose, static_cast<uint64_t>(ctx.utime_us), img_);
       sonar_image_t im{};
@@ -125,6 +142,7 @@ class SonarNode : public runtime::NodeBase {
  private:
   runtime::Input<vehicle_state_t>& state_;
   runtime::Output<sonar_ranges_t>& ranges_;
+  runtime::Output<sonar_truth_t>& truth_;
   runtime::Output<sonar_image_t>& image_;
   SonarFileConfig cfg_;
   std::optional<world::World> world_;

@@ -39,20 +39,20 @@ struct SyntheticSonar {
       if (solid(p.x(), p.y(), p.z())) {
         double r = m;
         if (quantum_m > 0) r = std::ceil(m / quantum_m - 1e-9) * quantum_m;
-        return {std::min(r, max_range_m), static_cast<int8_t>(Hit::kBottom)};
+        return {std::min(r, max_range_m), static_cast<int8_t>(Status::kValid)};
       }
     }
-    return {max_range_m, static_cast<int8_t>(Hit::kNone)};
+    return {max_range_m, static_cast<int8_t>(Status::kNoEcho)};
   }
 
   // Side-scan: shortest of 10 lines over 10..80 deg from nadir in the body y-z plane.
   RawRange sss(const Solid& solid, const VehicleState& s, bool starboard) const {
-    RawRange best{max_range_m, static_cast<int8_t>(Hit::kNone)};
+    RawRange best{max_range_m, static_cast<int8_t>(Status::kNoEcho)};
     for (int i = 0; i < 10; ++i) {
       const double a = (10.0 + 70.0 * i / 9.0) * kDeg;  // from nadir
       const Eigen::Vector3d dir(0.0, (starboard ? 1.0 : -1.0) * std::sin(a), std::cos(a));
       const RawRange r = march(solid, s, starboard ? sss_stbd_mount : sss_port_mount, dir);
-      if (r.hit != static_cast<int8_t>(Hit::kNone) && r.range_m < best.range_m) best = r;
+      if (r.status != static_cast<int8_t>(Status::kNoEcho) && r.range_m < best.range_m) best = r;
     }
     return best;
   }
@@ -66,7 +66,7 @@ struct SyntheticSonar {
     for (int i = 0; i < kFlsBeams; ++i) {
       const double el = (-22.5 + 45.0 * i / 44.0) * kDeg;
       f.fls_beam_angle_rad[i] = el;
-      f.fls[i] = {max_range_m, static_cast<int8_t>(Hit::kNone)};
+      f.fls[i] = {max_range_m, static_cast<int8_t>(Status::kNoEcho)};
       for (int l = 0; l < fls_lines_across; ++l) {
         const double az = fls_lines_across == 1
                               ? 0.0
@@ -75,7 +75,8 @@ struct SyntheticSonar {
         const RawRange r = march(solid, s, fls_mount,
                                  Eigen::Vector3d(std::cos(el) * std::cos(az),
                                                  std::cos(el) * std::sin(az), -std::sin(el)));
-        if (r.hit != static_cast<int8_t>(Hit::kNone) && r.range_m < f.fls[i].range_m) f.fls[i] = r;
+        if (r.status != static_cast<int8_t>(Status::kNoEcho) && r.range_m < f.fls[i].range_m)
+          f.fls[i] = r;
       }
     }
     f.vertical_altimeter = march(solid, s, valt_mount, Eigen::Vector3d(0, 0, 1));
@@ -84,7 +85,7 @@ struct SyntheticSonar {
       f.sss_port = sss(solid, s, false);
       f.sss_starboard = sss(solid, s, true);
     } else {
-      f.sss_port = f.sss_starboard = {max_range_m, static_cast<int8_t>(Hit::kNone)};
+      f.sss_port = f.sss_starboard = {max_range_m, static_cast<int8_t>(Status::kNoEcho)};
     }
     return f;
   }
@@ -95,7 +96,7 @@ inline SonarFrame open_water_frame(int64_t utime_us, double max_range_m = 50.0) 
   SonarFrame f;
   f.utime_us = utime_us;
   f.max_range_m = max_range_m;
-  const RawRange none{max_range_m, static_cast<int8_t>(Hit::kNone)};
+  const RawRange none{max_range_m, static_cast<int8_t>(Status::kNoEcho)};
   f.vertical_altimeter = f.forward_altimeter = f.sss_port = f.sss_starboard = none;
   for (int i = 0; i < kFlsBeams; ++i) {
     f.fls[i] = none;

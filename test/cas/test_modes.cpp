@@ -31,6 +31,19 @@ int64_t us(double t) {
   return static_cast<int64_t>(std::llround(t * 1e6));
 }
 
+// Inputs as the node hands them over, live: stamped just before the step (STATE_EST at
+// 50 Hz, GUIDANCE at 10 Hz) and the state moving by a micrometre a second, so the input
+// watchdogs (health.hpp) see them healthy while the test's geometry stays put.
+VehicleState live(VehicleState s, double t) {
+  s.utime_us = us(t) - 20'000;
+  s.north_m += 1e-6 * t;
+  return s;
+}
+GuidanceInput live(GuidanceInput g, double t) {
+  g.utime_us = us(t) - 100'000;
+  return g;
+}
+
 // Steps the CAS at 10 Hz for duration_s with a frame maker; returns the last output.
 template <class F>
 CasOutput run(CollisionAvoidance& cas, double t0, double duration_s, const VehicleState& s,
@@ -38,7 +51,7 @@ CasOutput run(CollisionAvoidance& cas, double t0, double duration_s, const Vehic
   CasOutput out;
   Mode prev = cas.mode();
   for (double t = t0; t < t0 + duration_s - 1e-9; t += 0.1) {
-    out = cas.step(us(t), s, g, frame_at(t));
+    out = cas.step(us(t), live(s, t), live(g, t), frame_at(t));
     if (transitions && out.status.mode != prev) ++*transitions;
     prev = out.status.mode;
     EXPECT_TRUE(std::isfinite(out.ref.yaw_ref_rad) && std::isfinite(out.ref.pitch_ref_rad) &&
@@ -59,7 +72,7 @@ TEST(CasModes, DisabledPassesGuidanceThrough) {
   g.pitch_ref_rad = 0.1;
   SonarFrame f = test::open_water_frame(0);
   f.vertical_altimeter = {3.0, 1};  // would be a breach
-  const CasOutput o = cas.step(us(0.1), test::level_state(40), g, f);
+  const CasOutput o = cas.step(us(0.1), live(test::level_state(40), 0.1), live(g, 0.1), f);
   EXPECT_EQ(o.status.mode, Mode::kDisabled);
   EXPECT_EQ(o.ref.vertical, Vertical::kAltitude);
   EXPECT_DOUBLE_EQ(o.ref.yaw_ref_rad, 0.02);
@@ -85,7 +98,7 @@ TEST(CasModes, BreachStartsReflexiveWithPitchYawPriority) {
   SonarFrame f = test::open_water_frame(us(1.0) - 50'000);
   f.sss_starboard = {8.0, 1};
   f.sss_port = {40.0, 1};
-  const CasOutput o = cas.step(us(1.0), test::level_state(60), leg(), f);
+  const CasOutput o = cas.step(us(1.0), live(test::level_state(60), 1.0), live(leg(), 1.0), f);
   EXPECT_EQ(o.status.mode, Mode::kReflexive);
   EXPECT_EQ(o.status.trigger, Trigger::kCriticalBreach);
   EXPECT_EQ(o.status.side, Side::kPort);  // the larger side-scan range
@@ -96,7 +109,7 @@ TEST(CasModes, BreachStartsReflexiveWithPitchYawPriority) {
   EXPECT_GT(o.ref.pitch_ref_rad, 0.3);  // climbing
   EXPECT_NE(o.status.reason.find("critical"), std::string::npos);
   // Re-triggering is not possible while turning away (phases 1-2).
-  const CasOutput o2 = cas.step(us(1.1), test::level_state(60), leg(), f);
+  const CasOutput o2 = cas.step(us(1.1), live(test::level_state(60), 1.1), live(leg(), 1.1), f);
   EXPECT_EQ(o2.status.reflexive_count, 1);
 }
 
@@ -135,7 +148,7 @@ TEST(CasModes, TriggerWithoutRoomToClimbGoesToEdgeFollower) {
   run(cas, 0.0, 1.0, s, leg(), open_water);
   SonarFrame f = test::open_water_frame(us(1.0) - 50'000);
   f.fls[22] = {8.0, 1};  // breach ahead, 1 m of room above
-  const CasOutput o = cas.step(us(1.0), s, leg(), f);
+  const CasOutput o = cas.step(us(1.0), live(s, 1.0), live(leg(), 1.0), f);
   EXPECT_EQ(o.status.mode, Mode::kEdgeFollow);
   EXPECT_EQ(o.status.reflexive_count, 0);
 }
@@ -150,7 +163,7 @@ TEST(CasModes, DepthLimitNeverChatters) {
     g.pitch_ref_rad = (i % 2 == 0) ? 0.08 : -0.08;
     const double t = 0.1 * i;
     const Mode before = cas.mode();
-    o = cas.step(us(t), s, g, open_water(t));
+    o = cas.step(us(t), live(s, t), live(g, t), open_water(t));
     if (o.status.mode != before) ++transitions;
   }
   EXPECT_LE(transitions, 1);  // entered the depth limit once, never left
@@ -198,7 +211,7 @@ TEST(CasModes, EdgeFollowerStartsOnlyHeadingAlongTheLeg) {
   // A breach starts it regardless.
   SonarFrame f = test::open_water_frame(us(4.0) - 50'000);
   f.fls[22] = {8.0, 1};
-  o = cas.step(us(4.0), off, g, f);
+  o = cas.step(us(4.0), live(off, 4.0), live(g, 4.0), f);
   EXPECT_EQ(o.status.mode, Mode::kEdgeFollow);
 }
 
@@ -298,15 +311,144 @@ TEST(CasModes, InvalidStateOrGuidanceNeverReachesTheOutputs) {
   bad.depth_m = std::numeric_limits<double>::quiet_NaN();
   GuidanceInput gbad = leg();
   gbad.yaw_ref_rad = std::numeric_limits<double>::infinity();
-  CasOutput o = cas.step(us(0.0), bad, gbad, open_water(0.0));
+  CasOutput o = cas.step(us(0.0), live(bad, 0.0), live(gbad, 0.0), open_water(0.0));
   EXPECT_EQ(o.status.mode, Mode::kSafeHold);
   EXPECT_TRUE(std::isfinite(o.ref.yaw_ref_rad) && std::isfinite(o.ref.pitch_ref_rad));
   // Then good, then bad again: the last good input is used.
-  o = cas.step(us(0.1), test::level_state(40), leg(), open_water(0.1));
+  o = cas.step(us(0.1), live(test::level_state(40), 0.1), live(leg(), 0.1), open_water(0.1));
   EXPECT_EQ(o.status.mode, Mode::kTransit);
-  o = cas.step(us(0.2), bad, gbad, open_water(0.2));
+  o = cas.step(us(0.2), live(bad, 0.2), live(gbad, 0.2), open_water(0.2));
   EXPECT_EQ(o.status.mode, Mode::kTransit);
   EXPECT_NEAR(o.ref.yaw_ref_rad, 0.02, 1e-12);
+}
+
+}  // namespace
+}  // namespace auvsil::cas
+
+namespace auvsil::cas {
+namespace {
+
+// The input watchdogs and their fail-safe reactions (health.hpp, docs/faults.md).
+TEST(CasFailSafe, StaleNavigationHoldsLevelSlowThenAbortsAndRecovers) {
+  CasParams p;
+  p.nav_lost_abort_s = 5.0;
+  CollisionAvoidance cas(p);
+  CasOutput o = run(cas, 0.0, 3.0, test::level_state(40), leg(), open_water);
+  ASSERT_EQ(o.status.mode, Mode::kTransit);
+  // STATE_EST stops at 3 s (the last stamp 2.98 s): lost once older than 0.5 s.
+  const VehicleState last = live(test::level_state(40), 3.0);
+  for (double t = 3.0; t < 3.45; t += 0.1) o = cas.step(us(t), last, live(leg(), t), open_water(t));
+  EXPECT_EQ(o.status.mode, Mode::kTransit);  // 0.47 s old: still good
+  for (double t = 3.5; t < 8.45; t += 0.1) {
+    o = cas.step(us(t), last, live(leg(), t), open_water(t));
+    EXPECT_EQ(o.status.mode, Mode::kSafeHold) << t;
+    EXPECT_EQ(o.ref.vertical, Vertical::kPitch);
+    EXPECT_DOUBLE_EQ(o.ref.pitch_ref_rad, 0.0);
+    EXPECT_DOUBLE_EQ(o.ref.speed_ref_mps, 1.0);
+    EXPECT_EQ(o.status.input_faults, "state_lost");
+    EXPECT_FALSE(o.ref.abort_mission) << t;  // 5 s from 3.5 s
+  }
+  EXPECT_EQ(o.status.reaction, "nav_lost_hold");
+  o = cas.step(us(8.5), last, live(leg(), 8.5), open_water(8.5));
+  EXPECT_TRUE(o.ref.abort_mission);
+  EXPECT_EQ(o.status.reaction, "mission_abort");
+  // Navigation back: transit again after the recovery dwell (1 s).
+  o = run(cas, 8.6, 0.5, test::level_state(40), leg(), open_water);
+  EXPECT_EQ(o.status.mode, Mode::kSafeHold);
+  o = run(cas, 9.1, 1.0, test::level_state(40), leg(), open_water);
+  EXPECT_EQ(o.status.mode, Mode::kTransit);
+  EXPECT_EQ(o.status.reaction, "");
+  EXPECT_FALSE(o.ref.abort_mission);
+}
+
+TEST(CasFailSafe, FrozenEstimateIsNavigationLost) {
+  CollisionAvoidance cas(CasParams{});
+  CasOutput o = run(cas, 0.0, 2.0, test::level_state(40), leg(), open_water);
+  ASSERT_EQ(o.status.mode, Mode::kTransit);
+  // New stamps, same position, while the estimate says 2.05 m/s.
+  VehicleState frozen = test::level_state(40);
+  for (double t = 2.0; t < 3.95; t += 0.1) {
+    frozen.utime_us = us(t) - 20'000;
+    o = cas.step(us(t), frozen, live(leg(), t), open_water(t));
+    EXPECT_EQ(o.status.mode, Mode::kTransit) << t;  // under nav_frozen_s (2 s)
+  }
+  for (double t = 4.0; t < 4.25; t += 0.1) {
+    frozen.utime_us = us(t) - 20'000;
+    o = cas.step(us(t), frozen, live(leg(), t), open_water(t));
+  }
+  EXPECT_EQ(o.status.mode, Mode::kSafeHold);
+  EXPECT_EQ(o.status.input_faults, "nav_frozen");
+  EXPECT_NE(o.status.reason.find("navigation frozen"), std::string::npos);
+  // A vehicle at rest that does not move is not frozen.
+  CollisionAvoidance still(CasParams{});
+  VehicleState rest = test::level_state(40);
+  rest.u_mps = 0.0;
+  for (double t = 0.0; t < 6.0; t += 0.1) {
+    rest.utime_us = us(t) - 20'000;
+    o = still.step(us(t), rest, live(leg(), t), open_water(t));
+  }
+  EXPECT_EQ(o.status.input_faults, "");
+}
+
+TEST(CasFailSafe, StaleGuidanceHoldsHeadingAndDepth) {
+  CollisionAvoidance cas(CasParams{});
+  CasOutput o = run(cas, 0.0, 2.0, test::level_state(40), leg(), open_water);
+  const GuidanceInput last = live(leg(), 2.0);
+  for (double t = 2.0; t < 3.05; t += 0.1)
+    o = cas.step(us(t), live(test::level_state(40), t), last, open_water(t));
+  EXPECT_EQ(o.status.mode, Mode::kSafeHold);
+  EXPECT_EQ(o.status.reaction, "guidance_lost_hold");
+  EXPECT_EQ(o.ref.vertical, Vertical::kDepth);
+  EXPECT_DOUBLE_EQ(o.ref.depth_ref_m, 40.0);
+  EXPECT_NEAR(o.ref.yaw_ref_rad, 0.02, 1e-9);
+  EXPECT_DOUBLE_EQ(o.ref.speed_ref_mps, 1.0);
+}
+
+TEST(CasFailSafe, LostAltimetersHoldDepthWithTheFlsStillWatching) {
+  CollisionAvoidance cas(CasParams{});
+  auto no_altimeters = [](double t) -> std::optional<SonarFrame> {
+    SonarFrame f = test::open_water_frame(us(t) - 50'000);
+    f.vertical_altimeter = {50.0, static_cast<int8_t>(Status::kInvalid)};
+    f.forward_altimeter = {50.0, static_cast<int8_t>(Status::kInvalid)};
+    return f;
+  };
+  CasOutput o = run(cas, 0.0, 1.9, test::level_state(40), leg(), no_altimeters);
+  EXPECT_EQ(o.ref.vertical, Vertical::kAltitude);  // under altimeter_loss_s
+  o = run(cas, 1.9, 0.5, test::level_state(40), leg(), no_altimeters);
+  EXPECT_EQ(o.status.mode, Mode::kTransit);
+  EXPECT_EQ(o.status.input_faults, "altimeters_lost");
+  EXPECT_EQ(o.status.reaction, "altimeters_lost_depth_hold");
+  EXPECT_EQ(o.ref.vertical, Vertical::kDepth);
+  EXPECT_DOUBLE_EQ(o.ref.depth_ref_m, 40.0);
+  // The FLS triggers still act: a breach ahead starts the reflexive manoeuvre.
+  auto wall = [&](double t) {
+    auto f = no_altimeters(t);
+    for (int i = 18; i < 27; ++i) f->fls[i] = {8.0, static_cast<int8_t>(Status::kValid)};
+    return f;
+  };
+  o = run(cas, 2.4, 0.3, test::level_state(40), leg(), wall);
+  EXPECT_EQ(o.status.mode, Mode::kReflexive);
+  // Altimeters back: the bottom follower again.
+  CollisionAvoidance back(CasParams{});
+  o = run(back, 0.0, 2.5, test::level_state(40), leg(), no_altimeters);
+  o = run(back, 2.5, 0.2, test::level_state(40), leg(), open_water);
+  EXPECT_EQ(o.ref.vertical, Vertical::kAltitude);
+  EXPECT_EQ(o.status.reaction, "");
+}
+
+TEST(CasFailSafe, LostSonarSlowsDownAndBadMessagesAreCounted) {
+  CollisionAvoidance cas(CasParams{});
+  CasOutput o = run(cas, 0.0, 1.0, test::level_state(40), leg(), open_water);
+  auto none = [](double) -> std::optional<SonarFrame> { return std::nullopt; };
+  o = run(cas, 1.0, 1.0, test::level_state(40), leg(), none);
+  EXPECT_EQ(o.status.reaction, "sonar_lost_hold");
+  EXPECT_EQ(o.status.input_faults, "sonar_lost");
+  EXPECT_DOUBLE_EQ(o.ref.speed_ref_mps, 1.0);
+  VehicleState bad = test::level_state(40);
+  bad.depth_m = std::numeric_limits<double>::quiet_NaN();
+  for (double t = 2.0; t < 2.45; t += 0.1)
+    o = cas.step(us(t), live(bad, t), live(leg(), t), none(t));
+  EXPECT_EQ(o.status.rejected_inputs, 5);
 }
 
 }  // namespace

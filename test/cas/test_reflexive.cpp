@@ -147,11 +147,11 @@ TEST(BreachTrigger, AnyValidEchoInsideTheCriticalDistance) {
   f.vertical_altimeter = {8.0, 1};
   EXPECT_EQ(breach_trigger(preprocess_sonar(f, s, 50'000, p), p).trigger, Trigger::kCriticalBreach);
   f = test::open_water_frame(0);
-  f.sss_starboard = {9.5, 2};
+  f.sss_starboard = {9.5, 1};
   const TriggerResult t = breach_trigger(preprocess_sonar(f, s, 50'000, p), p);
   EXPECT_EQ(t.trigger, Trigger::kCriticalBreach);
   EXPECT_DOUBLE_EQ(t.distance_m, 9.5);
-  // Invalid data never triggers: HIT_INVALID, NaN, negative ranges.
+  // Invalid data never triggers: STATUS_INVALID, NaN, negative ranges.
   f = test::open_water_frame(0);
   f.vertical_altimeter = {3.0, -1};
   f.sss_port = {std::nan(""), 1};

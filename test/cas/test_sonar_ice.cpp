@@ -20,12 +20,13 @@ TEST(SonarValidation, RejectsEveryKindOfBadRange) {
   EXPECT_FALSE(validate_range({kNaN, 1}, 50, 1000).valid);
   EXPECT_FALSE(validate_range({kInf, 1}, 50, 1000).valid);
   EXPECT_FALSE(validate_range({-0.5, 1}, 50, 1000).valid);
-  EXPECT_FALSE(validate_range({12.0, -1}, 50, 1000).valid);   // HIT_INVALID
-  EXPECT_FALSE(validate_range({12.0, 7}, 50, 1000).valid);    // unknown hit code
+  EXPECT_FALSE(validate_range({12.0, -1}, 50, 1000).valid);   // STATUS_INVALID
+  EXPECT_FALSE(validate_range({12.0, 7}, 50, 1000).valid);    // unknown status code
+  EXPECT_FALSE(validate_range({12.0, 2}, 50, 1000).valid);    // the old HIT_ICE label: unknown
   EXPECT_FALSE(validate_range({80.0, 1}, 50, 1000).valid);    // beyond max range
   EXPECT_FALSE(validate_range({12.0, 1}, kNaN, 1000).valid);  // broken max range
   EXPECT_FALSE(validate_range({12.0, 1}, -5, 1000).valid);
-  const Range ok = validate_range({12.0, 2}, 50, 1000);
+  const Range ok = validate_range({12.0, 1}, 50, 1000);
   EXPECT_TRUE(ok.valid && ok.echo);
   EXPECT_DOUBLE_EQ(ok.range_m, 12.0);
   const Range none = validate_range({50.0, 0}, 50, 1000);

@@ -1,6 +1,8 @@
 // Unit tests of the gnc algorithms without a plant: allocation (table 5.1),
 // LOS geometry (eqs. 6.1.1-6.1.3), bottom follower feedforward (figure 7.2,
 // eq. 7.1.9), outer-loop pole placement, autopilot gains, navigation noise.
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -529,4 +531,123 @@ TEST(VerticalModes, MinDepthControllerTakesOverFromTheBottomFollower) {
   req.min_depth_m = 20;  // the depth reference never goes above the minimum depth
   EXPECT_NEAR(vertical_pitch_ref(req, s, bf, dc, 0.0, 60 * kDeg).pitch_ref_rad, dc.pitch_ref(s, 20),
               1e-12);
+}
+
+namespace {
+// A vertical fan of 45 beams (-22..22 deg, 1 deg apart) from a sonar at `pitch_rad`, each
+// beam echoing off flat ground `below_m` beneath, and/or a level ceiling `above_m` over it.
+std::array<FanEcho, 45> fan_over(double pitch_rad, double below_m, double above_m,
+                                 double max_range_m = 50.0) {
+  std::array<FanEcho, 45> fan{};
+  for (int i = 0; i < 45; ++i) {
+    const double el = (i - 22) * std::numbers::pi / 180.0 + pitch_rad;  // NED elevation
+    double r = 1e9;
+    if (el < 0 && below_m > 0) r = std::min(r, below_m / std::sin(-el));
+    if (el > 0 && above_m > 0) r = std::min(r, above_m / std::sin(el));
+    if (r <= max_range_m) fan[i] = {true, r * std::cos(el), r * std::sin(el)};
+  }
+  return fan;
+}
+constexpr double kFive = 5.0 * std::numbers::pi / 180.0;
+}  // namespace
+
+TEST(BottomEchoes, LinesOfSightBelowTheHorizonOnly) {
+  EXPECT_TRUE(line_points_down(-0.5 * std::numbers::pi, 0.0, 0.0, kFive));  // vertical altimeter
+  EXPECT_TRUE(line_points_down(-std::numbers::pi / 4, 0.0, 0.6, kFive));    // fwd, 34 deg up
+  EXPECT_FALSE(line_points_down(-std::numbers::pi / 4, 0.0, 0.75, kFive));  // fwd, 43 deg up
+  EXPECT_FALSE(line_points_down(0.0, 0.0, 0.0, kFive));                     // FLS centre, level
+  EXPECT_TRUE(line_points_down(0.0, 0.0, -0.2, kFive));                     // nose 11 deg down
+}
+
+TEST(BottomEchoes, FlsCentreSeesARisingSlopeButNotIceAbove) {
+  // Level over flat ground 10 m below: the centre beam sees nothing (horizontal).
+  EXPECT_FALSE(fls_beam_sees_bottom(fan_over(0.0, 10.0, 0.0), 22, kFive, 5.0, true));
+  // Nose down 15 deg over the same ground: the centre beam looks down at the bottom.
+  EXPECT_TRUE(fls_beam_sees_bottom(fan_over(-0.26, 10.0, 0.0), 22, kFive, 5.0, false));
+  // A slope rising ahead: the centre beam (10 deg up) echoes above the horizon, farther
+  // than the lower beams: a bottom profile.
+  std::array<FanEcho, 45> slope{};
+  for (int i = 0; i < 45; ++i) {
+    const double el = (i - 22) * std::numbers::pi / 180.0 + 0.17;
+    // ground z = -10 + 0.5 x (rising 27 deg): the ray z = x tan(el) meets it at x = 10/(0.5 - tan)
+    const double x = 10.0 / (0.5 - std::tan(el));
+    if (x > 0 && x < 45) slope[i] = {true, x, x * std::tan(el)};
+  }
+  ASSERT_TRUE(slope[22].echo);
+  ASSERT_GT(slope[22].up_m, 0.0);
+  EXPECT_TRUE(fls_beam_sees_bottom(slope, 22, kFive, 5.0, true));
+  // Pitched 25 deg up under a level ceiling 8 m above, deep water below: the echo above is
+  // not anchored by any bottom echo: ice, not bottom.
+  const auto ice = fan_over(0.44, 0.0, 8.0);
+  ASSERT_TRUE(ice[22].echo);
+  EXPECT_FALSE(fls_beam_sees_bottom(ice, 22, kFive, 5.0, false));
+  // Ground 6 m below and a keel 3 m above, nose 10 deg up: the lowest beams see the ground
+  // 28 m ahead, the centre beam the keel at 17 m: an overhang, not bottom, even with the
+  // altimeter's bottom echo.
+  const auto both = fan_over(0.17, 6.0, 3.0);
+  ASSERT_TRUE(both[0].echo && both[22].echo);
+  EXPECT_FALSE(fls_beam_sees_bottom(both, 22, kFive, 5.0, true));
+  EXPECT_FALSE(fls_beam_sees_bottom(std::array<FanEcho, 45>{}, 22, kFive, 5.0, true));  // no echo
+}
+
+TEST(Navigation, FaultsJumpDriftBiasAndFreezeOverTheirWindows) {
+  using auvsil::faults::Fault;
+  using auvsil::faults::Kind;
+  auvsil::faults::Schedule sched;
+  auto add = [&](const char* target, Kind kind, double v, double v2, double start, double dur) {
+    Fault f;
+    f.target = target;
+    f.kind = kind;
+    f.value = v;
+    f.value2 = v2;
+    f.start_us = static_cast<int64_t>(start * 1e6);
+    f.duration_s = dur;
+    ASSERT_EQ(auvsil::faults::check(f), "");
+    sched.add(f);
+  };
+  add("nav_position", Kind::kBias, 10.0, -5.0, 1.0, 1.0);  // a jump for 1 s
+  add("nav_position", Kind::kDrift, 0.5, 0.0, 3.0, 0.0);   // 0.5 m/s north from 3 s
+  add("nav_heading", Kind::kBias, 0.1, 0.0, 1.0, 1.0);
+  add("nav_depth", Kind::kDrift, -0.2, 0.0, 1.0, 1.0);
+  add("nav", Kind::kFreeze, 0.0, 0.0, 6.0, 1.0);
+  NavigationFaults nf;
+  NavState truth;
+  truth.north_m = 100.0;
+  truth.depth_m = 50.0;
+  truth.yaw_rad = 3.1;
+  auto at = [&](double t) {
+    NavState s = truth;
+    s.north_m += 2.0 * t;  // moving north at 2 m/s
+    s.t_s = t;
+    return nf.apply(sched, static_cast<int64_t>(std::llround(t * 1e6)), s);
+  };
+  EXPECT_DOUBLE_EQ(at(0.5).north_m, 101.0);
+  NavState e = at(1.5);
+  EXPECT_DOUBLE_EQ(e.north_m, 113.0);
+  EXPECT_DOUBLE_EQ(e.east_m, -5.0);
+  EXPECT_NEAR(e.yaw_rad, 3.2 - 2 * std::numbers::pi, 1e-12);  // wrapped
+  EXPECT_NEAR(e.depth_m, 50.0 - 0.1, 1e-12);
+  e = at(2.5);
+  EXPECT_DOUBLE_EQ(e.north_m, 105.0);  // all of them over
+  EXPECT_DOUBLE_EQ(e.yaw_rad, 3.1);
+  EXPECT_DOUBLE_EQ(at(5.0).north_m, 110.0 + 1.0);  // 2 s of drift
+  const NavState before = at(5.98);
+  for (double t : {6.0, 6.5, 6.98}) {
+    e = at(t);
+    EXPECT_TRUE(nf.frozen());
+    EXPECT_DOUBLE_EQ(e.north_m, before.north_m) << t;  // held
+    EXPECT_DOUBLE_EQ(e.t_s, t);
+  }
+  EXPECT_FALSE(nf.frozen() && at(7.0).north_m == before.north_m);
+  // The frozen estimate is told from the estimates alone.
+  FrozenEstimateDetector det(2.0, 0.3);
+  NavState held = before;
+  held.u_mps = 2.0;
+  bool frozen = false;
+  for (double t = 6.0; t < 7.9; t += 0.02) frozen = det.update(t, held);
+  EXPECT_FALSE(frozen);
+  for (double t = 8.0; t < 8.1; t += 0.02) frozen = det.update(t, held);
+  EXPECT_TRUE(frozen);
+  held.north_m += 0.01;
+  EXPECT_FALSE(det.update(8.2, held));
 }

@@ -304,27 +304,92 @@ TEST(PlantModel, GaussMarkovCurrentSeededAndBounded) {
   EXPECT_LT(a.second, 0.2);
 }
 
-TEST(PlantFaults, StuckDropoutScaleClear) {
+namespace {
+auvsil::faults::Fault actuator_fault(const char* target, auvsil::faults::Kind kind, double value,
+                                     double start_s, double duration_s = 0.0) {
+  auvsil::faults::Fault f;
+  f.target = target;
+  f.kind = kind;
+  f.value = value;
+  f.start_us = static_cast<int64_t>(start_s * 1e6);
+  f.duration_s = duration_s;
+  f.seed = 7;
+  EXPECT_EQ(auvsil::faults::check(f), "") << target;
+  return f;
+}
+}  // namespace
+
+TEST(PlantFaults, StuckDropoutScaleClearOverTheirWindows) {
+  using auvsil::faults::Kind;
+  auvsil::faults::Schedule sched;
+  sched.add(actuator_fault("fin_top", Kind::kDropout, 0.0, 0.0));
+  sched.add(actuator_fault("fin_port", Kind::kStuck, -0.1, 0.0, 10.0));
+  sched.add(actuator_fault("propeller", Kind::kScale, 0.5, 0.0));
   ActuatorFaults f;
   PlantState s;
   s.fin_rad = {0.05, 0, 0, 0};
   ActuatorCommand cmd;
   cmd.fin_rad = {0.2, 0.2, 0.2, 0.2};
   cmd.propeller_rps = 2.0;
-  EXPECT_TRUE(f.apply("fin_top", 1, 0.0, 0.0, 0.0));     // dropout: hold
-  EXPECT_TRUE(f.apply("fin_port", 2, -0.1, 0.0, 10.0));  // stuck for 10 s
-  EXPECT_TRUE(f.apply("propeller", 5, 0.5, 0.0, 0.0));   // scale
-  EXPECT_FALSE(f.apply("vertical_altimeter", 2, 0.0, 0.0, 0.0));
-  auto out = f.filter(cmd, s, 1.0);
-  EXPECT_DOUBLE_EQ(out.fin_rad[0], 0.05);
+  auto out = f.filter(sched, 1'000'000, cmd, s, 0.02);
+  EXPECT_DOUBLE_EQ(out.fin_rad[0], 0.05);  // holds where it is
   EXPECT_DOUBLE_EQ(out.fin_rad[1], 0.2);
   EXPECT_DOUBLE_EQ(out.fin_rad[2], -0.1);
   EXPECT_DOUBLE_EQ(out.propeller_rps, 1.0);
-  out = f.filter(cmd, s, 11.0);  // port fault expired
-  EXPECT_DOUBLE_EQ(out.fin_rad[2], 0.2);
-  EXPECT_TRUE(f.apply("fin_top", 0, 0.0, 12.0, 0.0));  // clear
-  out = f.filter(cmd, s, 12.0);
-  EXPECT_DOUBLE_EQ(out.fin_rad[0], 0.2);
+  EXPECT_EQ(f.active_mask(), 0b10101u);
+  out = f.filter(sched, 9'999'999, cmd, s, 0.02);
+  EXPECT_DOUBLE_EQ(out.fin_rad[2], -0.1);  // last microsecond of the window
+  out = f.filter(sched, 10'000'000, cmd, s, 0.02);
+  EXPECT_DOUBLE_EQ(out.fin_rad[2], 0.2);  // the window is [start, start + duration)
+  auvsil::faults::Fault clear;
+  clear.target = "fin_top";
+  clear.kind = Kind::kClear;
+  clear.start_us = 12'000'000;
+  sched.add(clear);
+  EXPECT_DOUBLE_EQ(f.filter(sched, 11'990'000, cmd, s, 0.02).fin_rad[0], 0.05);
+  EXPECT_DOUBLE_EQ(f.filter(sched, 12'000'000, cmd, s, 0.02).fin_rad[0], 0.2);
+  auvsil::faults::Schedule lost;
+  lost.add(actuator_fault("propeller", Kind::kDropout, 0.0, 0.0));
+  EXPECT_DOUBLE_EQ(f.filter(lost, 0, cmd, s, 0.02).propeller_rps, 0.0);
+}
+
+TEST(PlantFaults, NoiseActsSeededWithItsStandardDeviation) {
+  auvsil::faults::Schedule sched;
+  sched.add(actuator_fault("fin_bottom", auvsil::faults::Kind::kNoise, 0.05, 0.0));
+  ActuatorFaults f, g;
+  PlantState s;
+  ActuatorCommand cmd;
+  cmd.fin_rad = {0.1, 0.1, 0.1, 0.1};
+  double sum = 0, sum2 = 0;
+  const int n = 5000;
+  for (int k = 0; k < n; ++k) {
+    const int64_t t = k * 20'000;
+    const double e = f.filter(sched, t, cmd, s, 0.02).fin_rad[1] - 0.1;
+    EXPECT_DOUBLE_EQ(e + 0.1, g.filter(sched, t, cmd, s, 0.02).fin_rad[1]);  // reproducible
+    EXPECT_DOUBLE_EQ(f.filter(sched, t, cmd, s, 0.02).fin_rad[0], 0.1);      // only its fin
+    sum += e;
+    sum2 += e * e;
+  }
+  EXPECT_NEAR(sum / n, 0.0, 4 * 0.05 / std::sqrt(n));
+  EXPECT_NEAR(std::sqrt(sum2 / n), 0.05, 0.003);
+}
+
+TEST(PlantFaults, RateLimitSlewsFromTheActualAngle) {
+  auvsil::faults::Schedule sched;
+  sched.add(actuator_fault("fin_starboard", auvsil::faults::Kind::kRateLimit, 0.2, 1.0, 2.0));
+  ActuatorFaults f;
+  PlantState s;
+  s.fin_rad = {0, 0, 0, 0.02};
+  ActuatorCommand cmd;
+  cmd.fin_rad = {0.3, 0.3, 0.3, 0.3};
+  EXPECT_DOUBLE_EQ(f.filter(sched, 900'000, cmd, s, 0.02).fin_rad[3], 0.3);  // before: free
+  double c = 0.0;
+  for (int k = 0; k < 50; ++k) c = f.filter(sched, 1'000'000 + k * 20'000, cmd, s, 0.02).fin_rad[3];
+  EXPECT_NEAR(c, 0.02 + 50 * 0.2 * 0.02, 1e-12);  // 0.2 rad/s for 1 s from 0.02 rad
+  for (int k = 50; k < 100; ++k)
+    c = f.filter(sched, 1'000'000 + k * 20'000, cmd, s, 0.02).fin_rad[3];
+  EXPECT_DOUBLE_EQ(c, 0.3);  // reaches the command inside the window, never past it
+  EXPECT_DOUBLE_EQ(f.filter(sched, 3'000'000, cmd, s, 0.02).fin_rad[3], 0.3);
 }
 
 TEST(PlantLinearisation, MatchesThesisSection51) {

@@ -25,8 +25,8 @@ def test_replayer_publishes_each_fault_on_its_tick(tmp_path, bus_url):
     from auvsil import fault_t
 
     log = tmp_path / "f.lcmlog"
-    write_fault_log(log, [{"t_s": 1.0, "target": "fls", "kind": "dropout", "duration_s": 2},
-                          {"t_s": 0.51, "target": "nav", "kind": "bias", "value": 3}])
+    write_fault_log(log, [{"t_s": 2.5, "target": "fls", "kind": "dropout", "duration_s": 2},
+                          {"t_s": 0.51, "target": "nav_position", "kind": "bias", "value": 3}])
     got: list = []
     bus = lcm.LCM(bus_url)
     bus.subscribe("FAULTS", lambda _c, d: got.append(fault_t.decode(d)))
@@ -45,8 +45,26 @@ def test_replayer_publishes_each_fault_on_its_tick(tmp_path, bus_url):
     node.wait(timeout=10)
     stop.set()
     pump.join()
-    assert [(f.target, f.utime) for f in got] == [("nav", 520000), ("fls", 1000000)]
+    # Published 1 s of simulated time ahead (tick 0 at the latest), with the start inside.
+    assert [(f.target, f.utime, f.start_utime) for f in got] == [
+        ("nav_position", 0, 510000), ("fls", 1500000, 2500000)]
     assert got[0].value == 3.0 and got[1].duration_s == 2.0
+
+
+def test_replayer_refuses_a_bad_fault_before_the_run(tmp_path):
+    from auvsil import fault_t
+    from auvsil.faults import write_faults
+
+    bad = fault_t()
+    bad.start_utime = bad.utime = 1_000_000
+    bad.target, bad.kind, bad.value = "fin_top", fault_t.KIND_STUCK, 2.0  # > pi/2 rad
+    bad.beam_first = bad.beam_last = -1
+    log = tmp_path / "bad.lcmlog"
+    write_faults(log, [bad])
+    res = subprocess.run([BIN / "auvsil_faults", "--log", log], capture_output=True, text=True,
+                         timeout=10)
+    assert res.returncode == 2
+    assert "fin_top" in res.stderr and "value 2 must be in" in res.stderr
 
 
 def test_replayer_refuses_a_missing_log(tmp_path):

@@ -20,6 +20,8 @@ def _random_msg(name, rng):
                 return rng.uniform(-1e3, 1e3)
             if tn == "int8_t":
                 return rng.randint(-128, 127)
+            if tn == "int16_t":
+                return rng.randint(0, 5)  # small: also serves as an array length
             if tn == "int32_t":
                 return rng.randint(-(2**31), 2**31 - 1)
             if tn == "int64_t":
@@ -33,6 +35,8 @@ def _random_msg(name, rng):
             n = rng.randint(0, 50)
             m.data = bytes(rng.randrange(256) for _ in range(n))
             m.n_bytes = n
+        elif isinstance(dims[0], str):  # variable length: the count field came first
+            setattr(m, f, [val() for _ in range(getattr(m, dims[0]))])
         else:
             setattr(m, f, [val() for _ in range(dims[0])])
     return m

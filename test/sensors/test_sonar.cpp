@@ -17,6 +17,7 @@
 #include "auvsil/sensors/sonar_config.hpp"
 #include "auvsil/sonar_image_t.hpp"
 #include "auvsil/sonar_ranges_t.hpp"
+#include "auvsil/sonar_truth_t.hpp"
 
 using namespace auvsil::sensors;
 using auvsil::world::AscGrid;
@@ -239,24 +240,153 @@ TEST(SonarNoise, OffByDefaultSeededWhenOn) {
   EXPECT_DOUBLE_EQ(dead.sss_port.range_m, 50.0);
 }
 
-TEST(SonarMessage, FillsEveryField) {
-  const World w = World::flat(100.0, 10.0);
+TEST(SonarMessage, RangesCarryStatusOnlyTruthCarriesLabels) {
+  const World w = World::flat(60.0, 10.0);
   const SonarModel m(SonarConfig::thesis_default());
   Pose p;
-  p.depth_m = 80.0;
+  p.depth_m = 40.0;
+  p.pitch_rad = 0.4;  // the upper FLS beams reach the ice
   const SonarReadings s = m.measure(w, p);
   auvsil::sonar_ranges_t msg{};
   to_message(s, msg);
   EXPECT_DOUBLE_EQ(msg.max_range_m, 50.0);
-  EXPECT_EQ(msg.vertical_altimeter_hit, auvsil::sonar_ranges_t::HIT_BOTTOM);
+  EXPECT_EQ(msg.vertical_altimeter_status, auvsil::sonar_ranges_t::STATUS_VALID);
   EXPECT_DOUBLE_EQ(msg.vertical_altimeter_m, s.vertical_altimeter.range_m);
   EXPECT_EQ(msg.fls_configuration, auvsil::sonar_ranges_t::FLS_VERTICAL);
-  EXPECT_EQ(msg.fls_hit[44],
-            s.fls[44].kind == ReturnKind::kIce ? auvsil::sonar_ranges_t::HIT_ICE : msg.fls_hit[44]);
   EXPECT_DOUBLE_EQ(msg.fls_beam_angle_rad[0], -22.0 * kDeg);
-  // Encodes (every field set, sizes consistent).
+  auvsil::sonar_truth_t truth{};
+  to_truth_message(s, truth);
+  int ice = 0, bottom = 0;
+  for (int b = 0; b < kFlsBeams; ++b) {
+    // Bottom and ice echoes look the same on the wire; only the truth tells them apart.
+    if (truth.fls_hit[b] == auvsil::sonar_truth_t::HIT_ICE) ++ice;
+    if (truth.fls_hit[b] == auvsil::sonar_truth_t::HIT_BOTTOM) ++bottom;
+    EXPECT_EQ(msg.fls_status[b], truth.fls_hit[b] == auvsil::sonar_truth_t::HIT_NONE
+                                     ? auvsil::sonar_ranges_t::STATUS_NO_ECHO
+                                     : auvsil::sonar_ranges_t::STATUS_VALID)
+        << b;
+  }
+  EXPECT_GT(ice, 0);
+  EXPECT_EQ(truth.vertical_altimeter_hit, auvsil::sonar_truth_t::HIT_BOTTOM);
   std::vector<uint8_t> buf(msg.getEncodedSize());
   EXPECT_GT(msg.encode(buf.data(), 0, static_cast<int>(buf.size())), 0);
+}
+
+namespace {
+auvsil::faults::Fault sonar_fault(const char* target, auvsil::faults::Kind kind, double value,
+                                  int first = -1, int last = -1) {
+  auvsil::faults::Fault f;
+  f.target = target;
+  f.kind = kind;
+  f.value = value;
+  f.start_us = 1'000'000;
+  f.duration_s = 2.0;
+  f.beam_first = first;
+  f.beam_last = last;
+  f.seed = 3;
+  EXPECT_EQ(auvsil::faults::check(f), "");
+  return f;
+}
+}  // namespace
+
+TEST(SonarFaults, EachKindOnItsTargetOverItsWindowOnly) {
+  using auvsil::faults::Kind;
+  const World w = World::flat(100.0);
+  const SonarModel m(SonarConfig::thesis_default());
+  Pose p;
+  p.depth_m = 80.0;
+  const SonarReadings clean = m.measure(w, p);
+  const double valt = clean.vertical_altimeter.range_m;  // 19.625 m
+  auto faulted = [&](const auvsil::faults::Fault& f, int64_t t_us) {
+    auvsil::faults::Schedule sched;
+    sched.add(f);
+    SonarReadings r = clean;
+    apply_faults(sched, t_us, r);
+    return r;
+  };
+  const int64_t in = 2'000'000, before = 999'999, after = 3'000'000;
+  auto v = [&](Kind k, double value, int64_t t) {
+    return faulted(sonar_fault("vertical_altimeter", k, value), t).vertical_altimeter;
+  };
+  EXPECT_EQ(v(Kind::kDropout, 0, in).kind, ReturnKind::kInvalid);
+  EXPECT_EQ(v(Kind::kDropout, 0, before).kind, ReturnKind::kBottom);
+  EXPECT_EQ(v(Kind::kDropout, 0, after).kind, ReturnKind::kBottom);
+  EXPECT_DOUBLE_EQ(v(Kind::kStuck, 5.0, in).range_m, 5.0);
+  EXPECT_DOUBLE_EQ(v(Kind::kBias, -2.0, in).range_m, valt - 2.0);
+  EXPECT_DOUBLE_EQ(v(Kind::kScale, 2.0, in).range_m, 2.0 * valt);
+  EXPECT_EQ(v(Kind::kScale, 3.0, in).kind, ReturnKind::kNone);  // beyond max range: no echo
+  EXPECT_EQ(v(Kind::kMaxRange, 0, in).kind, ReturnKind::kNone);
+  EXPECT_DOUBLE_EQ(v(Kind::kMaxRange, 0, in).range_m, 50.0);
+  EXPECT_DOUBLE_EQ(v(Kind::kSpurious, 4.0, in).range_m, 4.0);    // ghost in front
+  EXPECT_DOUBLE_EQ(v(Kind::kSpurious, 30.0, in).range_m, valt);  // behind the bottom: unseen
+  EXPECT_NE(v(Kind::kNoise, 0.5, in).range_m, valt);
+  // Other sonars are untouched.
+  const SonarReadings r = faulted(sonar_fault("vertical_altimeter", Kind::kDropout, 0), in);
+  EXPECT_DOUBLE_EQ(r.forward_altimeter.range_m, clean.forward_altimeter.range_m);
+  EXPECT_EQ(r.fls[22].kind, clean.fls[22].kind);
+  EXPECT_EQ(r.faulted_returns, 1);
+  EXPECT_EQ(r.truth.vertical_altimeter.kind, ReturnKind::kBottom);  // truth stays truth
+}
+
+TEST(SonarFaults, FlsBeamRangeAndGhostLayerOverOpenWater) {
+  using auvsil::faults::Kind;
+  const World w = World::flat(100.0);
+  const SonarModel m(SonarConfig::thesis_default());
+  Pose p;
+  p.depth_m = 60.0;  // the upper FLS beams see nothing within 50 m
+  const SonarReadings clean = m.measure(w, p);
+  ASSERT_EQ(clean.fls[44].kind, ReturnKind::kNone);
+  auvsil::faults::Schedule sched;
+  sched.add(sonar_fault("fls", Kind::kSpurious, 12.0, 40, 44));
+  SonarReadings r = clean;
+  apply_faults(sched, 2'000'000, r);
+  for (int b = 0; b < kFlsBeams; ++b) {
+    if (b >= 40) {
+      EXPECT_EQ(r.fls[b].kind, ReturnKind::kEcho) << b;  // a ghost ice layer ahead and above
+      EXPECT_DOUBLE_EQ(r.fls[b].range_m, 12.0) << b;
+    } else {
+      EXPECT_EQ(r.fls[b].kind, clean.fls[b].kind) << b;
+      EXPECT_DOUBLE_EQ(r.fls[b].range_m, clean.fls[b].range_m) << b;
+    }
+  }
+  EXPECT_EQ(r.faulted_returns, 5);
+  auvsil::sonar_ranges_t msg{};
+  to_message(r, msg);
+  EXPECT_EQ(msg.fls_status[44], auvsil::sonar_ranges_t::STATUS_VALID);
+  auvsil::sonar_truth_t truth{};
+  to_truth_message(r, truth);
+  EXPECT_EQ(truth.fls_hit[44], auvsil::sonar_truth_t::HIT_NONE);  // nothing really there
+  EXPECT_EQ(truth.faulted_returns, 5);
+}
+
+TEST(SonarFaults, NoiseFaultIsSeededAndHasItsSigma) {
+  const World w = World::flat(100.0);
+  const SonarModel m(SonarConfig::thesis_default());
+  Pose p;
+  p.depth_m = 90.0;
+  const SonarReadings clean = m.measure(w, p);
+  for (int i = 0; i < 10; ++i) ASSERT_EQ(clean.fls[i].kind, ReturnKind::kBottom) << i;
+  auvsil::faults::Fault f = sonar_fault("fls", auvsil::faults::Kind::kNoise, 0.4);
+  f.duration_s = 0.0;
+  auvsil::faults::Schedule sched;
+  sched.add(f);
+  double sum = 0, sum2 = 0;
+  int n = 0;
+  for (int k = 0; k < 400; ++k) {
+    SonarReadings a = clean, b = clean;
+    const int64_t t = 1'000'000 + k * 100'000;
+    apply_faults(sched, t, a);
+    apply_faults(sched, t, b);
+    for (int i = 0; i < 10; ++i) {  // beams that see the bottom (below -11.5 deg)
+      ASSERT_DOUBLE_EQ(a.fls[i].range_m, b.fls[i].range_m);
+      const double e = a.fls[i].range_m - clean.fls[i].range_m;
+      sum += e;
+      sum2 += e * e;
+      ++n;
+    }
+  }
+  EXPECT_NEAR(sum / n, 0.0, 0.02);
+  EXPECT_NEAR(std::sqrt(sum2 / n), 0.4, 0.02);
 }
 
 TEST(SonarConfigFile, RepoFileMatchesThesisAndRefusesBadValues) {

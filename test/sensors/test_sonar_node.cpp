@@ -89,11 +89,11 @@ TEST(SonarNode, PublishesRangesAt10HzAndImagesAt5Hz) {
   for (size_t k = 1; k < r.ranges.size(); ++k)
     EXPECT_EQ(r.ranges[k].utime - r.ranges[k - 1].utime, 100000);
   // Before the first state arrived: invalid returns; afterwards the altimeter sees the bottom.
-  EXPECT_EQ(r.ranges[0].vertical_altimeter_hit, sonar_ranges_t::HIT_INVALID);
+  EXPECT_EQ(r.ranges[0].vertical_altimeter_status, sonar_ranges_t::STATUS_INVALID);
   const config::Scenario sc = config::load_scenario(kScenario);
   const world::World w = world::load_scenario_world(sc);
   const sonar_ranges_t& last = r.ranges.back();
-  ASSERT_EQ(last.vertical_altimeter_hit, sonar_ranges_t::HIT_BOTTOM);
+  ASSERT_EQ(last.vertical_altimeter_status, sonar_ranges_t::STATUS_VALID);
   // The state it used is the plant's latest before the tick: north = 2 m/s * (t - 20 ms).
   const double t = 1e-6 * static_cast<double>(last.utime) - 0.02;
   const double n = 2.0 * t + 0.5 * std::cos(0.02) + 0.375 * std::sin(0.02);
@@ -101,9 +101,9 @@ TEST(SonarNode, PublishesRangesAt10HzAndImagesAt5Hz) {
   EXPECT_NEAR(last.vertical_altimeter_m, (w.bottom_depth_m(n, 0.0) - z) / std::cos(0.02), 0.05);
   // Under 30 m ice at 91 m depth the top FLS beams see nothing within 50 m, the side-scans the
   // bottom.
-  EXPECT_EQ(last.fls_hit[44], sonar_ranges_t::HIT_NONE);
+  EXPECT_EQ(last.fls_status[44], sonar_ranges_t::STATUS_NO_ECHO);
   EXPECT_DOUBLE_EQ(last.fls_m[44], 50.0);
-  EXPECT_EQ(last.sss_port_hit, sonar_ranges_t::HIT_BOTTOM);
+  EXPECT_EQ(last.sss_port_status, sonar_ranges_t::STATUS_VALID);
   ASSERT_FALSE(r.images.empty());
   const sonar_image_t& im = r.images.back();
   EXPECT_EQ(im.encoding, "png");
@@ -123,8 +123,8 @@ TEST(SonarNode, NonFinitePoseGivesInvalidReturnsNotACrash) {
   EXPECT_EQ(r.summary.status, "ended") << r.summary.reason;
   ASSERT_FALSE(r.ranges.empty());
   const sonar_ranges_t& last = r.ranges.back();
-  EXPECT_EQ(last.vertical_altimeter_hit, sonar_ranges_t::HIT_INVALID);
-  EXPECT_EQ(last.fls_hit[0], sonar_ranges_t::HIT_INVALID);
+  EXPECT_EQ(last.vertical_altimeter_status, sonar_ranges_t::STATUS_INVALID);
+  EXPECT_EQ(last.fls_status[0], sonar_ranges_t::STATUS_INVALID);
   EXPECT_DOUBLE_EQ(last.sss_starboard_m, 50.0);
 }
 

@@ -46,12 +46,14 @@ CHANNEL_TYPES: dict[str, str] = {
     "STATE_EST": "vehicle_state_t",
     "ACTUATOR_CMD": "actuator_cmd_t",
     "SONAR_RANGES": "sonar_ranges_t",
+    "SONAR_TRUTH": "sonar_truth_t",
     "FLS_IMAGE": "sonar_image_t",
     "GUIDANCE": "guidance_t",
     "AUTOPILOT_REF": "autopilot_ref_t",
     "CAS_STATUS": "cas_status_t",
     "CLEARANCE_TRUTH": "clearance_t",
     "FAULTS": "fault_t",
+    "SIM_SILENT": "sim_silent_t",
 }
 
 TYPE_NAMES = sorted(set(CHANNEL_TYPES.values()))

@@ -69,6 +69,27 @@ reflexive_count, edge_follow_count
     Largest ``CAS_STATUS.reflexive_count`` / ``edge_follow_count`` (the CAS's
     own counters of manoeuvres started); 0 without CAS status.
 
+Faults and fail-safe reactions (docs/faults.md):
+
+faults_injected
+    Number of faults on ``FAULTS`` (each published once by the replayer), and
+    ``faults``: each one's ``t_s`` (start), ``target``, ``kind``, ``value``,
+    ``value2`` and ``duration_s``.
+sonar_faulted_returns, sonar_noise_dropouts
+    Sums of ``SONAR_TRUTH.faulted_returns`` / ``noise_dropouts``: sonar returns
+    changed by injected faults, and lost to the sensor model.
+cas_input_faults_s
+    Seconds each input fault was seen by the CAS's watchdogs (held
+    ``CAS_STATUS.input_faults``, a comma list): state_lost, nav_frozen,
+    guidance_lost, sonar_lost, altimeters_lost.
+cas_reaction_time_s, cas_reactions, cas_reaction_count
+    Seconds in each fail-safe reaction (held ``CAS_STATUS.reaction``:
+    nav_lost_hold, guidance_lost_hold, sonar_lost_hold,
+    altimeters_lost_depth_hold, mission_abort); each start of a reaction as
+    ``{t_s, reaction}``; how many started.
+cas_rejected_inputs
+    Largest ``CAS_STATUS.rejected_inputs`` (input messages the CAS refused).
+
 Extra keys: ``critical_distance_m``, ``contact`` (none/bottom/ice/surface, the
 first contact) and ``first_contact_s``, ``min_clearance_t_s``,
 ``min_clearance_bottom_m``, ``min_clearance_ice_m``, ``xte_time_s`` and
@@ -324,6 +345,8 @@ def compute_metrics(log, scenario=None, wall_time_s: float | None = None) -> dic
     m["reflexive_count"] = int(s("reflexive_count").max()) if len(cas) else 0
     m["edge_follow_count"] = int(s("edge_follow_count").max()) if len(cas) else 0
 
+    m.update(_fault_metrics(log, t_end, s_t, s))
+
     # --- extras -----------------------------------------------------------------
     m["critical_distance_m"] = crit
     m["contact"] = CONTACT_NAMES.get(int(contact[hit[0]]), "unknown") if len(hit) else "none"
@@ -351,6 +374,61 @@ def compute_metrics(log, scenario=None, wall_time_s: float | None = None) -> dic
         m["completed"] = True
     m["log_events"] = log.n_events
     m["log_truncated"] = bool(log.truncated)
+    return m
+
+
+FAULT_KIND_NAMES = ("clear", "dropout", "stuck", "bias", "noise", "scale", "max_range",
+                    "spurious", "rate_limit", "drift", "freeze", "drop", "delay", "corrupt",
+                    "silent")
+INPUT_FAULTS = ("state_lost", "nav_frozen", "guidance_lost", "sonar_lost", "altimeters_lost")
+REACTIONS = ("nav_lost_hold", "guidance_lost_hold", "sonar_lost_hold",
+             "altimeters_lost_depth_hold", "mission_abort")
+
+
+def _fault_metrics(log: Log, t_end: float, s_t, s) -> dict:
+    m: dict = {}
+    fl = log.get("FAULTS")
+    faults = []
+    if len(fl):
+        f_t, f = _series(fl)
+        start = f("start_utime") if "start_utime" in fl.fields else fl.utime
+        for i in range(len(fl)):
+            k = int(f("kind")[i])
+            faults.append({"t_s": float(start[i]) * 1e-6, "target": str(f("target")[i]),
+                           "kind": FAULT_KIND_NAMES[k] if 0 <= k < len(FAULT_KIND_NAMES)
+                           else str(k),
+                           "value": _f(f("value")[i]), "value2": _f(f("value2")[i]),
+                           "duration_s": _f(f("duration_s")[i])})
+    m["faults_injected"] = len(faults)
+    m["faults"] = faults
+    tr = log.get("SONAR_TRUTH")
+    m["sonar_faulted_returns"] = int(np.sum(tr["faulted_returns"])) if len(tr) else 0
+    m["sonar_noise_dropouts"] = int(np.sum(tr["noise_dropouts"])) if len(tr) else 0
+    input_s = dict.fromkeys(INPUT_FAULTS, 0.0)
+    reaction_s = dict.fromkeys(REACTIONS, 0.0)
+    reactions = []
+    cas_ch = log.get("CAS_STATUS")
+    if len(cas_ch) and "reaction" in cas_ch.fields:
+        dur = hold_durations(s_t, t_end)
+        faults_col, react_col = s("input_faults"), s("reaction")
+        prev = ""
+        for i in range(len(s_t)):
+            for name in str(faults_col[i]).split(","):
+                if name:
+                    input_s[name] = input_s.get(name, 0.0) + float(dur[i])
+            r = str(react_col[i])
+            if r:
+                reaction_s[r] = reaction_s.get(r, 0.0) + float(dur[i])
+                if r != prev:
+                    reactions.append({"t_s": float(s_t[i]), "reaction": r})
+            prev = r
+        m["cas_rejected_inputs"] = int(np.max(s("rejected_inputs")))
+    else:
+        m["cas_rejected_inputs"] = 0
+    m["cas_input_faults_s"] = input_s
+    m["cas_reaction_time_s"] = reaction_s
+    m["cas_reactions"] = reactions
+    m["cas_reaction_count"] = len(reactions)
     return m
 
 

@@ -1,6 +1,7 @@
 // auvsil_cas: the collision avoidance node. Wires GUIDANCE, SONAR_RANGES and STATE_EST to
 // the pure CAS library (auvsil/cas/cas.hpp) and publishes AUTOPILOT_REF and CAS_STATUS at
 // 10 Hz. Parameters: <config-dir>/cas/cas.yaml, then the scenario's `cas` block.
+#include <cstdio>
 #include <deque>
 #include <filesystem>
 #include <limits>
@@ -117,6 +118,7 @@ class CasNode : public runtime::NodeBase {
     r.speed_ref_mps = out.ref.speed_ref_mps;
     r.priority = static_cast<int8_t>(out.ref.priority);
     r.skip_waypoint_number = out.ref.skip_waypoint_index + 1;  // -1 (none) -> 0
+    r.abort_mission = out.ref.abort_mission ? 1 : 0;
     ref_->publish(r);
 
     const cas::CasStatus& st = out.status;
@@ -136,6 +138,14 @@ class CasNode : public runtime::NodeBase {
     m.edge_follow_count = st.edge_follow_count;
     m.skipped_waypoint = st.skipped_waypoint;
     m.sonar_valid = st.sonar_valid ? 1 : 0;
+    m.input_faults = st.input_faults;
+    m.reaction = st.reaction;
+    m.rejected_inputs = st.rejected_inputs;
+    if (st.reaction != last_reaction_) {
+      std::fprintf(stderr, "[cas] t=%.2f s: fail-safe reaction '%s' (input faults '%s'): %s\n",
+                   ctx.t_s(), st.reaction.c_str(), st.input_faults.c_str(), st.reason.c_str());
+      last_reaction_ = st.reaction;
+    }
     status_->publish(m);
   }
 
@@ -187,6 +197,7 @@ class CasNode : public runtime::NodeBase {
   runtime::Output<autopilot_ref_t>* ref_;
   runtime::Output<cas_status_t>* status_;
   std::unique_ptr<cas::CollisionAvoidance> cas_;
+  std::string last_reaction_;
 };
 
 }  // namespace

@@ -47,8 +47,95 @@ NodeDriver::NodeDriver(NodeBase& node, lcm::LCM& bus, lcm::LCM& control, DriverO
     // dropped required input would stall the lockstep, so never drop.
     subs_.back()->setQueueCapacity(1 << 20);
   }
+  if (node_.fault_input_) {
+    subs_.push_back(lcm_.subscribe(kSilentChannel, &NodeDriver::on_silent, this));
+    subs_.back()->setQueueCapacity(1 << 20);
+  }
+  for (auto& in : node_.inputs_) {
+    in->receiver = node_.name();
+    in->tick_period_us = 20000;
+  }
   for (auto& out : node_.outputs_) out->lcm = &lcm_;
   last_clock_ = WallClock::now();
+}
+
+void NodeDriver::on_silent(const lcm::ReceiveBuffer*, const std::string&, const sim_silent_t* msg) {
+  for (const std::string& ch : msg->channels)
+    for (auto& in : node_.inputs_)
+      if (in->spec.channel == ch) in->mark_withheld(msg->utime);
+}
+
+void NodeDriver::take_faults(int64_t t_us) {
+  Input<fault_t>& in = *node_.fault_input_;
+  in.advance_to(t_us, -1);
+  for (const fault_t& m : in.fresh()) {
+    faults::Fault f;
+    f.start_us = m.start_utime;
+    f.target = m.target;
+    f.kind = static_cast<faults::Kind>(m.kind);
+    f.value = m.value;
+    f.value2 = m.value2;
+    f.duration_s = m.duration_s;
+    f.beam_first = m.beam_first;
+    f.beam_last = m.beam_last;
+    f.seed = static_cast<uint64_t>(m.seed);
+    const faults::Owner owner = faults::owner_of(f.target);
+    const bool mine = owner != faults::Owner::kNone && owner == node_.fault_owner();
+    if (!mine && owner != faults::Owner::kRuntime && owner != faults::Owner::kNone) continue;
+    FaultCounters& c = node_.fault_counters_;
+    if (m.kind < 0 || m.kind >= faults::kKindCount) f.kind = faults::Kind::kClear;
+    const std::string why = m.kind < 0 || m.kind >= faults::kKindCount
+                                ? "fault on '" + f.target + "': unknown kind " +
+                                      std::to_string(static_cast<int>(m.kind))
+                                : faults::check(f);
+    if (!why.empty()) {
+      ++c.rejected;
+      std::fprintf(stderr, "[%s] fault refused at t=%.3f s: %s\n", node_.name().c_str(),
+                   1e-6 * static_cast<double>(t_us), why.c_str());
+      continue;
+    }
+    ++c.accepted;
+    if (f.start_us < t_us && f.kind != faults::Kind::kClear) {
+      ++c.late;
+      std::fprintf(stderr, "[%s] fault on '%s' (%s) arrived at t=%.3f s, after its start %.3f s\n",
+                   node_.name().c_str(), f.target.c_str(), faults::kind_name(f.kind),
+                   1e-6 * static_cast<double>(t_us), 1e-6 * static_cast<double>(f.start_us));
+    }
+    std::fprintf(stderr, "[%s] fault scheduled: '%s' %s value %g value2 %g from %.3f s for %g s\n",
+                 node_.name().c_str(), f.target.c_str(), faults::kind_name(f.kind), f.value,
+                 f.value2, 1e-6 * static_cast<double>(f.start_us), f.duration_s);
+    (owner == faults::Owner::kRuntime ? node_.runtime_faults_ : node_.own_faults_).add(f);
+  }
+  in.clear_fresh();  // taken: a step still waiting for inputs must not take them twice
+  const faults::Schedule& rt = node_.runtime_faults_;
+  for (auto& slot : node_.inputs_)
+    if (slot.get() != node_.fault_input_) slot->channel_faults = rt.empty() ? nullptr : &rt;
+  bool silent = false;
+  for (const faults::Fault* f : rt.active("node:" + node_.name(), t_us))
+    silent = silent || f->kind == faults::Kind::kSilent;
+  for (auto& out : node_.outputs_) out->muted = silent;
+}
+
+void NodeDriver::report_faults() const {
+  const FaultCounters& c = node_.fault_counters_;
+  if (c.accepted + c.rejected == 0) return;
+  std::fprintf(stderr, "[%s] faults: %llu accepted, %llu refused, %llu late\n",
+               node_.name().c_str(), static_cast<unsigned long long>(c.accepted),
+               static_cast<unsigned long long>(c.rejected),
+               static_cast<unsigned long long>(c.late));
+  for (const auto& in : node_.inputs_)
+    if (in->dropped + in->delayed + in->frozen + in->corrupted > 0)
+      std::fprintf(
+          stderr, "[%s] channel %s: %llu dropped, %llu delayed, %llu frozen, %llu corrupted\n",
+          node_.name().c_str(), in->spec.channel.c_str(),
+          static_cast<unsigned long long>(in->dropped),
+          static_cast<unsigned long long>(in->delayed), static_cast<unsigned long long>(in->frozen),
+          static_cast<unsigned long long>(in->corrupted));
+  for (const auto& out : node_.outputs_)
+    if (out->withheld > 0)
+      std::fprintf(stderr, "[%s] output %s: %llu messages withheld (silent)\n",
+                   node_.name().c_str(), out->spec.channel.c_str(),
+                   static_cast<unsigned long long>(out->withheld));
 }
 
 NodeDriver::~NodeDriver() {
@@ -68,11 +155,13 @@ void NodeDriver::deliver_clock(const sim_clock_t& clock) {
     state_ = State::kStopped;
     stop_reason_ = msg->reason;
     node_.finish();
+    report_faults();
     return;
   }
   if (state_ == State::kJoining) {
     try {
       tick_period_us_ = msg->tick_period_us;
+      for (auto& in : node_.inputs_) in->tick_period_us = tick_period_us_;
       my_period_ticks_ = period_ticks(node_.rate_hz(), tick_period_us_, node_.name());
       for (auto& in : node_.inputs_) {
         input_period_ticks_.push_back(
@@ -105,6 +194,7 @@ void NodeDriver::try_step(WallClock::time_point now) {
   bool ready = true;
   std::string missing;
   int64_t missing_stamp = -1;
+  if (node_.fault_input_) take_faults(t_us);
   for (size_t i = 0; i < node_.inputs_.size(); ++i) {
     auto& in = *node_.inputs_[i];
     const int64_t expected = (input_period_ticks_[i] > 0 && !realtime_)
@@ -141,6 +231,17 @@ void NodeDriver::try_step(WallClock::time_point now) {
   }
   const int64_t compute_us =
       std::chrono::duration_cast<std::chrono::microseconds>(WallClock::now() - t0).count();
+  if (!node_.outputs_.empty() && node_.outputs_.front()->muted) {
+    // Null message: the periodic outputs due now were withheld, so nobody waits for them.
+    sim_silent_t m;
+    m.utime = t_us;
+    m.node = node_.name();
+    for (auto& out : node_.outputs_)
+      if (out->spec.rate_hz > 0.0 && ctx.due(out->spec.rate_hz))
+        m.channels.push_back(out->spec.channel);
+    m.n_channels = static_cast<int16_t>(m.channels.size());
+    lcm_.publish(kSilentChannel, &m);
+  }
   for (auto& in : node_.inputs_) in->clear_fresh();
   ++steps_;
   if (node_.end_request()) {

@@ -1,70 +1,38 @@
-// auvsil_faults: replays the FAULTS channel of an LCM log into a run, as a
-// lockstep participant, so fault injection is as deterministic as the rest:
-// a fault stamped t in the log is published at the first tick t_k >= t.
-#include <algorithm>
-#include <cmath>
-#include <memory>
+// auvsil_faults: replays the FAULTS channel of an LCM log into a run, as a lockstep
+// participant (auvsil/runtime/fault_replayer.hpp); --check and --list-targets need no bus.
+#include <cstdio>
+#include <iostream>
 
-#include "auvsil/fault_t.hpp"
-#include "auvsil/runtime/cli.hpp"
-#include "auvsil/runtime/node.hpp"
-
-namespace auvsil::runtime {
-namespace {
-
-class FaultReplayer : public NodeBase {
- public:
-  FaultReplayer()
-      : NodeBase("faults", 50.0, "replays the FAULTS channel of a fault log into the run"),
-        out_(add_output<fault_t>("FAULTS", 0.0, "faults from the log, at their start times")) {}
-
-  std::vector<std::pair<std::string, std::string>> options() const override {
-    return {{"--log FILE", "LCM log with fault_t events on FAULTS (python -m auvsil.faults)"}};
-  }
-
-  void configure(const std::map<std::string, std::string>& args) override {
-    const std::string path = arg_text(args, "log", "");
-    if (path.empty()) throw ConfigError("--log FILE is required");
-    lcm::LogFile log(path, "r");
-    if (!log.good()) throw ConfigError(path + ": cannot read the fault log");
-    int64_t index = 0;
-    while (const lcm::LogEvent* ev = log.readNextEvent()) {
-      ++index;
-      if (ev->channel != "FAULTS") continue;
-      fault_t f;
-      if (f.decode(ev->data, 0, ev->datalen) < 0) {
-        throw ConfigError(path + ": event " + std::to_string(index) +
-                          " on FAULTS is not a fault_t");
-      }
-      if (f.utime < 0 || !std::isfinite(f.value) || !std::isfinite(f.duration_s) ||
-          f.duration_s < 0 || f.kind < fault_t::KIND_CLEAR || f.kind > fault_t::KIND_SCALE) {
-        throw ConfigError(path + ": event " + std::to_string(index) +
-                          ": fault with negative time, NaN value or unknown kind");
-      }
-      faults_.push_back(f);
-    }
-    std::stable_sort(faults_.begin(), faults_.end(),
-                     [](const fault_t& a, const fault_t& b) { return a.utime < b.utime; });
-    std::fprintf(stderr, "[faults] %zu faults from %s\n", faults_.size(), path.c_str());
-  }
-
-  void step(const TickContext& ctx) override {
-    while (next_ < faults_.size() && faults_[next_].utime <= ctx.utime_us) {
-      fault_t f = faults_[next_++];
-      out_.publish(f);
-    }
-  }
-
- private:
-  Output<fault_t>& out_;
-  std::vector<fault_t> faults_;
-  size_t next_ = 0;
-};
-
-}  // namespace
-}  // namespace auvsil::runtime
+#include "auvsil/faults/faults.hpp"
+#include "auvsil/runtime/fault_replayer.hpp"
 
 int main(int argc, char** argv) {
-  return auvsil::runtime::run_node_main(
-      argc, argv, [] { return std::make_unique<auvsil::runtime::FaultReplayer>(); });
+  using namespace auvsil;
+  bool check = false, list = false;
+  std::string log;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--check") check = true;
+    if (a == "--list-targets") list = true;
+    if (a == "--log" && i + 1 < argc) log = argv[i + 1];
+  }
+  if (list) {
+    std::cout << faults::describe_targets() << "\n";
+    return 0;
+  }
+  if (check) {
+    try {
+      if (log.empty()) throw runtime::ConfigError("--check needs --log FILE");
+      for (const fault_t& f : runtime::read_fault_log(log))
+        std::printf("%.6f %s %s value=%g value2=%g duration_s=%g beams=%d..%d seed=%lld\n",
+                    1e-6 * static_cast<double>(f.start_utime), f.target.c_str(),
+                    faults::kind_name(static_cast<faults::Kind>(f.kind)), f.value, f.value2,
+                    f.duration_s, f.beam_first, f.beam_last, static_cast<long long>(f.seed));
+    } catch (const std::exception& e) {
+      std::cerr << "auvsil_faults: " << e.what() << "\n";
+      return 2;
+    }
+    return 0;
+  }
+  return runtime::run_node_main(argc, argv, [] { return runtime::make_fault_replayer(); });
 }

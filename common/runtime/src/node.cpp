@@ -10,8 +10,44 @@ bool TickContext::due(double rate_hz) const {
   return tick % period_ticks(rate_hz, tick_period_us, "activity") == 0;
 }
 
-NodeBase::NodeBase(std::string name, double rate_hz, std::string description)
-    : name_(std::move(name)), rate_hz_(rate_hz), description_(std::move(description)) {}
+NodeBase::NodeBase(std::string name, double rate_hz, std::string description, bool fault_injection)
+    : name_(std::move(name)), rate_hz_(rate_hz), description_(std::move(description)) {
+  if (fault_injection)
+    fault_input_ = &add_input<fault_t>(
+        "FAULTS", 0.0, Need::kLatest,
+        "injected faults (docs/faults.md): this node's own targets, and channel and node "
+        "faults applied by its runtime to its inputs and outputs");
+}
+
+namespace detail {
+ChannelAction InputSlot::action_for(int64_t stamp_us) {
+  ChannelAction a;
+  const std::string all = "channel:" + spec.channel, mine = all + "@" + receiver;
+  for (const faults::Fault& f : channel_faults->all()) {
+    if (!f.active_at(stamp_us) || (f.target != all && f.target != mine)) continue;
+    // The same draw in every receiver of the channel (and every run): keyed by stamp.
+    const double u =
+        faults::uniform01(f.seed, faults::hash_string(f.target), static_cast<uint64_t>(stamp_us));
+    switch (f.kind) {
+      case faults::Kind::kDrop:
+        a.drop = a.drop || u < f.value;
+        break;
+      case faults::Kind::kDelay:
+        a.delay_us = std::max(a.delay_us, static_cast<int64_t>(f.value) * tick_period_us);
+        break;
+      case faults::Kind::kFreeze:
+        a.freeze = true;
+        break;
+      case faults::Kind::kCorrupt:
+        a.corrupt = a.corrupt || u < f.value;
+        break;
+      default:
+        break;
+    }
+  }
+  return a;
+}
+}  // namespace detail
 
 NodeBase::~NodeBase() = default;
 

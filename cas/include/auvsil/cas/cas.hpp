@@ -51,6 +51,7 @@
 #include <string>
 
 #include "auvsil/cas/edge_follower.hpp"
+#include "auvsil/cas/health.hpp"
 #include "auvsil/cas/ice_detection.hpp"
 #include "auvsil/cas/params.hpp"
 #include "auvsil/cas/reflexive.hpp"
@@ -101,6 +102,12 @@ class CollisionAvoidance {
   EdgeFollower edge_;
   UnreachableWaypointCheck unreachable_;
 
+  InputHealth health_;
+  // Fail-safe reaction in force while mode_ is kSafeHold (docs/faults.md).
+  enum class Reaction { kNone, kNavLost, kGuidanceLost, kSonarLost } reaction_ = Reaction::kNone;
+  double hold_depth_alt_m_ = -1.0;
+  double hold_since_s_ = 0.0;  // start of the reaction in force  // depth held while both
+                               // altimeters are lost (-1: none)
   std::optional<VehicleState> last_state_;
   std::optional<GuidanceInput> last_guidance_;
   bool have_yaw_ = false;

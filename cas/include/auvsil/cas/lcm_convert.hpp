@@ -48,13 +48,13 @@ inline SonarFrame to_frame(const sonar_ranges_t& m) {
   SonarFrame f;
   f.utime_us = m.utime;
   f.max_range_m = m.max_range_m;
-  f.vertical_altimeter = {m.vertical_altimeter_m, m.vertical_altimeter_hit};
-  f.forward_altimeter = {m.forward_altimeter_m, m.forward_altimeter_hit};
-  f.sss_port = {m.sss_port_m, m.sss_port_hit};
-  f.sss_starboard = {m.sss_starboard_m, m.sss_starboard_hit};
+  f.vertical_altimeter = {m.vertical_altimeter_m, m.vertical_altimeter_status};
+  f.forward_altimeter = {m.forward_altimeter_m, m.forward_altimeter_status};
+  f.sss_port = {m.sss_port_m, m.sss_port_status};
+  f.sss_starboard = {m.sss_starboard_m, m.sss_starboard_status};
   f.fls_configuration = m.fls_configuration;
   for (int i = 0; i < kFlsBeams; ++i) {
-    f.fls[i] = {m.fls_m[i], m.fls_hit[i]};
+    f.fls[i] = {m.fls_m[i], m.fls_status[i]};
     f.fls_beam_angle_rad[i] = m.fls_beam_angle_rad[i];
   }
   return f;

@@ -107,7 +107,14 @@ struct CasParams {
   double sonar_loss_grace_s = 0.5;            // unusable this long: safe hold
   double sonar_recover_dwell_s = 1.0;         // usable again this long: leave safe hold
   bool safe_hold_climb_without_ice = true;    // open water: climb to min depth when blind
-  double max_valid_range_m = 1000.0;          // ranges above this are rejected as garbage
+  // ---- input watchdogs and fail-safe reactions (health.hpp, docs/faults.md) --
+  double state_max_age_s = 0.5;       // older STATE_EST: navigation lost
+  double guidance_max_age_s = 0.5;    // older GUIDANCE: guidance lost
+  double nav_frozen_s = 2.0;          // same position this long while moving: navigation frozen
+  double altimeter_loss_s = 2.0;      // both altimeters invalid this long: hold depth
+  double safe_speed_mps = 1.0;        // surge speed in every fail-safe reaction
+  double nav_lost_abort_s = 20.0;     // navigation lost this long: the CAS ends the mission
+  double max_valid_range_m = 1000.0;  // ranges above this are rejected as garbage
   // Sonar mount points in the body frame [m] (must match config/sensors/sonar.yaml).
   std::array<double, 3> fls_mount_body_m{2.2, 0.0, 0.1};
   // FLS beam width across the fan (sensors/sonar.yaml fls.beam_across_deg, table 4.1: 15 deg).

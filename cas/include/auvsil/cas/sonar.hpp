@@ -1,12 +1,12 @@
 // Sonar preprocessing: a raw SONAR_RANGES frame plus the vehicle attitude become
 // validated measurements. Nothing unvalidated reaches the CAS logic as a number.
 //
-// Per range:  valid  = hit is HIT_NONE/HIT_BOTTOM/HIT_ICE, range finite, 0 <= range and
-//                      range <= max_range (+1 %), max_range itself finite and positive;
-//             echo   = valid and hit is BOTTOM or ICE (something within max range).
-//             HIT_NONE is a valid "nothing within max_range" (range = max_range).
-// The hit kind BOTTOM/ICE is not used to classify objects: like the thesis (10.4), the CAS
-// classifies ice by geometry only; the kind only says "echo".
+// Per range:  valid  = status is STATUS_NO_ECHO or STATUS_VALID, range finite, 0 <= range
+//                      and range <= max_range (+1 %), max_range itself finite and positive;
+//             echo   = valid and status is STATUS_VALID (something within max range).
+//             STATUS_NO_ECHO is a valid "nothing within max_range" (range = max_range).
+// The message carries no label of what was hit: like the thesis (10.4), the CAS
+// classifies ice by geometry only.
 // Per frame:  fresh  = 0 <= now - utime <= sonar_max_age_s (a frame stamped in the future is
 //                      not fresh either);
 //             usable = fresh and at least sonar_min_valid_fls_fraction of the FLS beams valid.

@@ -9,13 +9,14 @@ namespace auvsil::cas {
 
 inline constexpr int kFlsBeams = 45;
 
-// Hit kinds as in sonar_ranges_t.
-enum class Hit : int8_t { kInvalid = -1, kNone = 0, kBottom = 1, kIce = 2 };
+// Echo status as in sonar_ranges_t STATUS_* (no label of what was hit: the CAS classifies
+// by geometry, thesis 10.4).
+enum class Status : int8_t { kInvalid = -1, kNoEcho = 0, kValid = 1 };
 enum class FlsConfiguration : int8_t { kVertical = 0, kHorizontal = 1 };
 
 struct RawRange {
   double range_m = 0.0;
-  int8_t hit = -1;  // Hit as sent; anything outside -1..2 is treated as invalid
+  int8_t status = -1;  // Status as sent; anything but kNoEcho or kValid is treated as invalid
 };
 
 // One sonar_ranges_t as received (unvalidated).
@@ -80,6 +81,8 @@ struct AutopilotRef {
   // Index of a waypoint gnc should skip, -1 none (sent as autopilot_ref_t.skip_waypoint_number =
   // index + 1).
   int32_t skip_waypoint_index = -1;
+  // Fail-safe: the CAS ends the mission (navigation lost too long; autopilot_ref_t.abort_mission).
+  bool abort_mission = false;
 };
 
 // CAS_STATUS content.
@@ -98,6 +101,9 @@ struct CasStatus {
   int32_t edge_follow_count = 0;
   int32_t skipped_waypoint = -1;
   bool sonar_valid = false;
+  std::string input_faults;  // what the watchdogs see wrong (health.hpp), "" = none
+  std::string reaction;      // the fail-safe reaction in force, "" = none
+  int32_t rejected_inputs = 0;
 };
 
 }  // namespace auvsil::cas

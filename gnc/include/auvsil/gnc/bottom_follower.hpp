@@ -16,6 +16,8 @@
 //   theta_d = L_h (z - z_ref) - L_theta theta - L_q q.
 #pragma once
 
+#include <array>
+
 #include <Eigen/Core>
 
 #include "auvsil/gnc/autopilot.hpp"
@@ -49,12 +51,37 @@ void bottom_follower_model(const PitchLoop& pl, double u0_mps, Eigen::Matrix3d& 
 // Pole placement on eq. 7.1.7. Throws std::invalid_argument / math::DesignError.
 OuterLoopGains design_outer_loop(const PitchLoop& pl, double u0_mps, const OuterLoopDesign& d);
 
+// Geometry in place of a truth label (SONAR_RANGES says only "echo"): an echo counts as
+// the bottom when its line of sight, at elevation elevation_body_rad in the body x-z plane
+// (positive up), points at least min_depression_rad below the NED horizontal at this
+// roll and pitch. An echo off ice, a keel or a wall above the vehicle's horizon never
+// steers the bottom follower.
+bool line_points_down(double elevation_body_rad, double roll_rad, double pitch_rad,
+                      double min_depression_rad);
+
+// One FLS beam's echo in the vertical plane along the heading, relative to the sonar.
+struct FanEcho {
+  bool echo = false;
+  double forward_m = 0.0;  // horizontal, along the heading
+  double up_m = 0.0;       // positive above the sonar
+};
+
+// Whether the FLS beam `beam` of a vertical fan (index 0 lowest) sees the bottom: its echo
+// lies at least min_depression_rad below the horizon, or the fan's echoes from the lowest
+// beam up to it trace a bottom profile: anchored by an echo below the horizon (or by
+// bottom_below, the altimeter's echo) and never overhanging (each higher echo at least as
+// far forward as any below it, less overhang_tolerance_m). Ice, a keel or a roof above with
+// nothing below shows as unanchored or as an overhang (10.4).
+bool fls_beam_sees_bottom(const std::array<FanEcho, 45>& fan, int beam, double min_depression_rad,
+                          double overhang_tolerance_m, bool bottom_below);
+
 // What the bottom follower needs from SONAR_RANGES.
 struct AltimeterReading {
   double t_s = 0.0;
-  // Each: valid = a bottom return (HIT_BOTTOM) with a finite range.
+  // Each: valid = an echo with a finite range whose line of sight points down
+  // (line_points_down).
   bool vertical_valid = false;
-  bool vertical_no_return = false;  // HIT_NONE: nothing within max range
+  bool vertical_no_return = false;  // STATUS_NO_ECHO: nothing within max range
   double vertical_m = 0.0;
   bool forward_valid = false;
   double forward_m = 0.0;

@@ -14,6 +14,10 @@ namespace auvsil::gnc {
 struct GncConfig {
   double u0_mps = 2.0474;
   double speed_ref_mps = 2.05;
+  // Input watchdogs and fail-safe reactions (docs/faults.md).
+  double autopilot_ref_max_age_s = 1.0;  // older AUTOPILOT_REF: gnc's own guidance
+  double nav_frozen_s = 2.0;             // estimate frozen this long: neutral fins, safe speed
+  double safe_speed_mps = 1.0;
   NavigationConfig navigation;
   LosConfig los;
   AutopilotConfig autopilot;

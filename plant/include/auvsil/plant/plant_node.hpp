@@ -15,7 +15,9 @@ namespace auvsil::plant {
 struct PlantNodeCounters {
   uint64_t rejected_commands = 0;  // commands with NaN/inf/out-of-range values
   uint64_t stale_steps = 0;        // steps run with a command older than stale_command_s
-  uint64_t faults_applied = 0;
+  uint64_t faults_accepted = 0;    // actuator faults scheduled
+  uint64_t faults_rejected = 0;    // faults refused by faults::check
+  uint64_t faulted_steps = 0;      // steps with an actuator fault active
 };
 
 std::unique_ptr<runtime::NodeBase> make_plant_node();

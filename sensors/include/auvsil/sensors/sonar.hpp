@@ -14,11 +14,13 @@
 
 #include <Eigen/Core>
 
+#include "auvsil/faults/faults.hpp"
 #include "auvsil/world/world.hpp"
 
 namespace auvsil {
 class sonar_ranges_t;
-}
+class sonar_truth_t;
+}  // namespace auvsil
 
 namespace auvsil::sensors {
 
@@ -26,8 +28,14 @@ inline constexpr int kFlsBeams = 45;  // thesis 4.1: 45 beams of 1 x 15 deg over
 
 enum class FlsConfiguration : int8_t { kVertical = 0, kHorizontal = 1 };  // = sonar_ranges_t FLS_*
 
-// = sonar_ranges_t HIT_*
-enum class ReturnKind : int8_t { kInvalid = -1, kNone = 0, kBottom = 1, kIce = 2 };
+// What a return is. kBottom and kIce are truth (what the line hit); kEcho is an echo with no
+// object behind it (an injected stuck value or ghost). On the wire (sonar_ranges_t) every
+// echo is STATUS_VALID, kNone STATUS_NO_ECHO, kInvalid STATUS_INVALID; the labels go to
+// SONAR_TRUTH only.
+enum class ReturnKind : int8_t { kInvalid = -1, kNone = 0, kBottom = 1, kIce = 2, kEcho = 3 };
+inline bool is_echo(ReturnKind k) {
+  return k == ReturnKind::kBottom || k == ReturnKind::kIce || k == ReturnKind::kEcho;
+}
 
 struct SingleBeamMount {
   Eigen::Vector3d position_body_m = Eigen::Vector3d::Zero();
@@ -84,14 +92,23 @@ struct Return {
   ReturnKind kind = ReturnKind::kNone;
 };
 
+struct SonarReturns {
+  Return vertical_altimeter, forward_altimeter, sss_port, sss_starboard;
+  std::array<Return, kFlsBeams> fls{};
+};
+
 struct SonarReadings {
   double max_range_m = 50.0;
+  // Measured: with the sensor noise model and any injected faults.
   Return vertical_altimeter, forward_altimeter, sss_port, sss_starboard;
   FlsConfiguration fls_configuration = FlsConfiguration::kVertical;
   std::array<Return, kFlsBeams> fls{};
   // vertical: beam elevation (positive up), index 0 lowest; horizontal: bearing
   // (positive starboard), index 0 port-most; in the body frame [rad].
   std::array<double, kFlsBeams> fls_beam_angle_rad{};
+  SonarReturns truth;       // noise-free geometry with what each sonar hit (SONAR_TRUTH)
+  int noise_dropouts = 0;   // returns lost to the noise model this frame
+  int faulted_returns = 0;  // returns changed by injected faults this frame
 };
 
 // One line of sight in the body frame.
@@ -137,7 +154,14 @@ Return shortest_range(const world::World& world, const Eigen::Matrix3d& r_body_t
                       const Eigen::Vector3d& position_ned, const std::vector<Line>& lines,
                       double max_range_m);
 
-// Fills the LCM message (utime left to the publisher).
+// Applies the faults on the sonars (targets vertical_altimeter, forward_altimeter, sss_port,
+// sss_starboard, fls with a beam range) active at t_us to the measured returns, counting
+// faulted_returns (docs/faults.md). Noise faults draw from (fault seed, t_us, return index).
+void apply_faults(const faults::Schedule& schedule, int64_t t_us, SonarReadings& readings);
+
+// Fills the LCM messages (utime left to the publisher): what the sonars measure, and the
+// truth behind it.
 void to_message(const SonarReadings& readings, sonar_ranges_t& msg);
+void to_truth_message(const SonarReadings& readings, sonar_truth_t& msg);
 
 }  // namespace auvsil::sensors

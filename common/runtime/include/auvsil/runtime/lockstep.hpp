@@ -27,6 +27,7 @@
 #include "auvsil/node_join_t.hpp"
 #include "auvsil/runtime/node.hpp"
 #include "auvsil/sim_clock_t.hpp"
+#include "auvsil/sim_silent_t.hpp"
 #include "auvsil/tick_ack_t.hpp"
 
 namespace auvsil::runtime {
@@ -34,6 +35,8 @@ namespace auvsil::runtime {
 inline constexpr const char* kClockChannel = "SIM_CLOCK";
 inline constexpr const char* kJoinChannel = "SIM_JOIN";
 inline constexpr const char* kAckChannel = "SIM_ACK";
+// Null messages of a silenced node (sim_silent_t), on the data bus.
+inline constexpr const char* kSilentChannel = "SIM_SILENT";
 
 using WallClock = std::chrono::steady_clock;
 
@@ -81,7 +84,12 @@ class NodeDriver {
 
  private:
   void on_clock(const lcm::ReceiveBuffer* rbuf, const std::string& channel, const sim_clock_t* msg);
+  void on_silent(const lcm::ReceiveBuffer* rbuf, const std::string& channel,
+                 const sim_silent_t* msg);
   void try_step(WallClock::time_point now);
+  // Takes newly arrived FAULTS into the node's and the runtime's schedules (before a step).
+  void take_faults(int64_t t_us);
+  void report_faults() const;
   void fail(const std::string& why);
   void ack(int8_t status, const std::string& reason, int64_t compute_us);
   template <class T>

@@ -21,6 +21,7 @@
 // finish() when the run stops.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <deque>
 #include <functional>
@@ -32,6 +33,9 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include "auvsil/fault_t.hpp"
+#include "auvsil/faults/faults.hpp"
+#include "auvsil/runtime/corrupt.hpp"
 #include "auvsil/runtime/errors.hpp"
 
 namespace auvsil::runtime {
@@ -66,18 +70,36 @@ struct ChannelSpec {
 };
 
 namespace detail {
+// What injected channel faults (docs/faults.md) do to one message, decided from its stamp.
+struct ChannelAction {
+  bool drop = false;     // never comes into view
+  int64_t delay_us = 0;  // comes into view this much later
+  bool freeze = false;   // consumed, but the message in view stays the previous one
+  bool corrupt = false;  // every floating-point field NaN
+};
+
 class InputSlot {
  public:
   virtual ~InputSlot() = default;
   virtual void receive(const lcm::ReceiveBuffer* rbuf) = 0;
-  // Moves every message stamped before utime_us into view (appending to
-  // fresh()); true when the expected stamp (or a later one) is in view.
+  // Moves every message stamped before utime_us (and not held back by a channel fault)
+  // into view, appending to fresh(); true when the expected stamp (or a later one) has
+  // arrived, whether or not a fault keeps it out of view.
   virtual bool advance_to(int64_t utime_us, int64_t expected_us) = 0;
   virtual void clear_fresh() = 0;
+  // A stamp the publisher withheld (sim_silent_t): counts as arrived.
+  void mark_withheld(int64_t utime_us) { stamp_arrived_us = std::max(stamp_arrived_us, utime_us); }
+  ChannelAction action_for(int64_t stamp_us);
   ChannelSpec spec;
   int64_t stamp_in_view_us = -1;  // stamp of the message in view, -1 = none yet
+  int64_t stamp_arrived_us = -1;  // latest stamp received (or withheld), in view or not
   uint64_t received = 0;
   uint64_t decode_errors = 0;
+  // Channel faults: the runtime's schedule, and this receiver's name ("channel:NAME@node").
+  const faults::Schedule* channel_faults = nullptr;
+  std::string receiver;
+  int64_t tick_period_us = 20000;
+  uint64_t dropped = 0, delayed = 0, frozen = 0, corrupted = 0;
 };
 class OutputSlot {
  public:
@@ -86,6 +108,8 @@ class OutputSlot {
   lcm::LCM* lcm = nullptr;
   int64_t utime_us = 0;  // stamp given to messages published during the current step
   uint64_t published = 0;
+  bool muted = false;  // set by the runtime while a node:NAME silent fault is active
+  uint64_t withheld = 0;
 };
 }  // namespace detail
 
@@ -107,29 +131,60 @@ class Input : public detail::InputSlot {
       return;
     }
     ++received;
-    pending_.push_back(std::move(msg));
+    pending_.push_back({std::move(msg), false, detail::ChannelAction{}});
   }
   bool advance_to(int64_t utime_us, int64_t expected_us) override {
     for (auto it = pending_.begin(); it != pending_.end();) {
-      if (it->utime < utime_us) {
-        if (it->utime >= stamp_in_view_us) {
-          stamp_in_view_us = it->utime;
-          latest_ = *it;
-        }
-        fresh_.push_back(std::move(*it));
-        it = pending_.erase(it);
-      } else {
+      Pending& p = *it;
+      if (p.msg.utime >= utime_us) {
         ++it;
+        continue;
       }
+      if (!p.decided) {  // first look at this message: decide what faults do to it
+        p.decided = true;
+        stamp_arrived_us = std::max(stamp_arrived_us, static_cast<int64_t>(p.msg.utime));
+        p.action = channel_faults ? action_for(p.msg.utime) : detail::ChannelAction{};
+        if (p.action.drop) {
+          ++dropped;
+          it = pending_.erase(it);
+          continue;
+        }
+        if (p.action.delay_us > 0) ++delayed;
+        if (p.action.corrupt) {
+          corrupt_to_nan(p.msg);
+          ++corrupted;
+        }
+      }
+      if (p.msg.utime + p.action.delay_us >= utime_us) {
+        ++it;  // delayed: not yet in view
+        continue;
+      }
+      if (p.action.freeze && latest_) {  // the last message again, under the new stamp
+        ++frozen;
+        const auto stamp = p.msg.utime;
+        p.msg = *latest_;
+        p.msg.utime = stamp;
+      }
+      if (p.msg.utime >= stamp_in_view_us) {
+        stamp_in_view_us = p.msg.utime;
+        latest_ = p.msg;
+      }
+      fresh_.push_back(std::move(p.msg));
+      it = pending_.erase(it);
     }
-    return expected_us < 0 || stamp_in_view_us >= expected_us;
+    return expected_us < 0 || stamp_arrived_us >= expected_us;
   }
   void clear_fresh() override { fresh_.clear(); }
 
  private:
+  struct Pending {
+    T msg;
+    bool decided;
+    detail::ChannelAction action;
+  };
   std::optional<T> latest_;
   std::vector<T> fresh_;
-  std::deque<T> pending_;
+  std::deque<Pending> pending_;
 };
 
 // An output channel. publish() stamps the message with the current tick.
@@ -138,14 +193,27 @@ class Output : public detail::OutputSlot {
  public:
   void publish(T& msg) {
     msg.utime = utime_us;
+    if (muted) {  // node:NAME silent fault: computed, withheld (the runtime says so on SIM_SILENT)
+      ++withheld;
+      return;
+    }
     lcm->publish(spec.channel, &msg);
     ++published;
   }
 };
 
+// Fault messages a node's runtime has taken (docs/faults.md).
+struct FaultCounters {
+  uint64_t accepted = 0;  // checked and scheduled (the node's own targets or runtime targets)
+  uint64_t rejected = 0;  // refused by faults::check (reported in the node's log)
+  uint64_t late = 0;      // arrived after their start (applied from arrival; reported)
+};
+
 class NodeBase {
  public:
-  NodeBase(std::string name, double rate_hz, std::string description);
+  // fault_injection: the node takes FAULTS (its own targets, channel and node faults);
+  // off for the harness's own participants (fault replayer, logger).
+  NodeBase(std::string name, double rate_hz, std::string description, bool fault_injection = true);
   virtual ~NodeBase();
   NodeBase(const NodeBase&) = delete;
   NodeBase& operator=(const NodeBase&) = delete;
@@ -175,7 +243,13 @@ class NodeBase {
 
   std::vector<ChannelSpec> interface() const;
 
+  // Which fault targets this node applies itself (faults::owner_of); kNone = none.
+  virtual faults::Owner fault_owner() const { return faults::Owner::kNone; }
+  const FaultCounters& fault_counters() const { return fault_counters_; }
+
  protected:
+  // Checked faults on this node's own targets (fault_owner()), up to date at each step.
+  const faults::Schedule& faults() const { return own_faults_; }
   // Inputs and outputs are declared in the constructor (so --interface lists
   // them) or, when they depend on options, in configure().
   void set_rate_hz(double rate_hz) { rate_hz_ = rate_hz; }
@@ -203,6 +277,9 @@ class NodeBase {
   double rate_hz_;
   std::string description_;
   std::optional<std::string> end_reason_;
+  Input<fault_t>* fault_input_ = nullptr;
+  faults::Schedule own_faults_, runtime_faults_;
+  FaultCounters fault_counters_;
   std::vector<std::unique_ptr<detail::InputSlot>> inputs_;
   std::vector<std::unique_ptr<detail::OutputSlot>> outputs_;
 };

@@ -1,0 +1,94 @@
+// Fault-log replay (see fault_replayer.hpp).
+#include "auvsil/runtime/fault_replayer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "auvsil/faults/faults.hpp"
+#include "auvsil/runtime/cli.hpp"
+
+namespace auvsil::runtime {
+namespace {
+
+constexpr int64_t kLeadUs = 1'000'000;  // publish a fault 1 s of simulated time ahead
+
+}  // namespace
+
+std::vector<fault_t> read_fault_log(const std::string& path) {
+  lcm::LogFile log(path, "r");
+  if (!log.good()) throw ConfigError(path + ": cannot read the fault log");
+  std::vector<fault_t> out;
+  int64_t index = 0;
+  while (const lcm::LogEvent* ev = log.readNextEvent()) {
+    ++index;
+    if (ev->channel != "FAULTS") continue;
+    fault_t f;
+    const std::string where = path + ": event " + std::to_string(index) + " on FAULTS";
+    if (f.decode(ev->data, 0, ev->datalen) < 0)
+      throw ConfigError(where +
+                        " is not a fault_t (a log from an older auvsil? rewrite it "
+                        "with python -m auvsil.faults)");
+    faults::Fault g;
+    g.start_us = f.start_utime;
+    g.target = f.target;
+    g.kind = static_cast<faults::Kind>(f.kind);
+    g.value = f.value;
+    g.value2 = f.value2;
+    g.duration_s = f.duration_s;
+    g.beam_first = f.beam_first;
+    g.beam_last = f.beam_last;
+    const std::string why = f.kind < 0 || f.kind >= faults::kKindCount
+                                ? "unknown kind " + std::to_string(static_cast<int>(f.kind))
+                                : faults::check(g);
+    if (!why.empty()) throw ConfigError(where + ": " + why);
+    out.push_back(f);
+  }
+  std::stable_sort(out.begin(), out.end(), [](const fault_t& a, const fault_t& b) {
+    return a.start_utime < b.start_utime;
+  });
+  return out;
+}
+
+namespace {
+class FaultReplayer : public NodeBase {
+ public:
+  FaultReplayer()
+      : NodeBase("faults", 50.0, "replays the FAULTS channel of a fault log into the run", false),
+        out_(add_output<fault_t>("FAULTS", 0.0,
+                                 "faults from the log, each published 1 s before its start")) {}
+
+  std::vector<std::pair<std::string, std::string>> options() const override {
+    return {{"--log FILE", "LCM log with fault_t events on FAULTS (python -m auvsil.faults)"},
+            {"--check", "only check the log's faults, print them and exit (0 = all valid)"},
+            {"--list-targets", "print the fault targets and kinds and exit"}};
+  }
+
+  void configure(const std::map<std::string, std::string>& args) override {
+    const std::string path = arg_text(args, "log", "");
+    if (path.empty()) throw ConfigError("--log FILE is required");
+    faults_ = read_fault_log(path);
+    std::fprintf(stderr, "[faults] %zu faults from %s\n", faults_.size(), path.c_str());
+  }
+
+  void step(const TickContext& ctx) override {
+    while (next_ < faults_.size() &&
+           faults_[next_].start_utime - kLeadUs < ctx.utime_us + ctx.tick_period_us) {
+      fault_t f = faults_[next_++];
+      out_.publish(f);
+    }
+  }
+
+ private:
+  Output<fault_t>& out_;
+  std::vector<fault_t> faults_;
+  size_t next_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<NodeBase> make_fault_replayer() {
+  return std::make_unique<FaultReplayer>();
+}
+
+}  // namespace auvsil::runtime
