@@ -6,10 +6,6 @@ import lcm
 import pytest
 from auvsil import cas_status_t, faults, logs, sonar_ranges_t, vehicle_state_t
 
-pytestmark = pytest.mark.skipif(
-    "fls_status" not in sonar_ranges_t.__slots__,
-    reason="build/python/auvsil is older than lcmtypes/: build the repo")
-
 WALL0 = 1_700_000_000_000_000  # event stamps: a wall clock, 1 us per simulated us
 DT = 100_000  # [us] 10 Hz
 

@@ -9,10 +9,6 @@ import pytest
 from auvsil import fault_t, faults
 from auvsil.faults import check_fault, make_fault, write_fault_log
 
-pytestmark = pytest.mark.skipif(
-    "start_utime" not in fault_t.__slots__,
-    reason="build/python/auvsil/fault_t.py is older than lcmtypes/fault_t.lcm: build the repo")
-
 PI = math.pi
 OK = None  # expected: accepted
 
@@ -170,7 +166,7 @@ def _raw(**kw) -> object:
     return f
 
 
-@pytest.mark.parametrize(("fields", "ok"), [
+RAW_CASES = [
     ({}, True),
     ({"start_utime": -1}, False),
     ({"beam_first": 0, "beam_last": 0}, True),
@@ -181,7 +177,10 @@ def _raw(**kw) -> object:
     ({"kind": 15}, False),
     ({"kind": -1}, False),
     ({"kind": fault_t.KIND_SILENT}, False),
-])
+]
+
+
+@pytest.mark.parametrize(("fields", "ok"), RAW_CASES)
 def test_check_of_raw_messages(fields, ok):
     """check_fault() judges the message as auvsil_faults --check does (no spec parsing)."""
     assert (check_fault(_raw(**fields)) == "") is ok
@@ -305,3 +304,55 @@ def test_seeded_draws_match_the_cpp_definitions():
     u = [faults.uniform01(7, 1, b) for b in range(2000)]
     assert all(0.0 <= x < 1.0 for x in u) and abs(sum(u) / len(u) - 0.5) < 0.03
     assert faults.uniform01(7, 1, 5) == faults.uniform01(7, 1, 5) != faults.uniform01(8, 1, 5)
+
+
+def _unchecked(spec: dict):
+    """The fault_t a spec describes, not checked (None when it cannot even be a message)."""
+    keys = {"t_s", "target", "kind", "value", "value2", "duration_s", "beams", "seed"}
+    if set(spec) - keys or not isinstance(spec.get("target"), str) or \
+            spec.get("kind") not in faults.KINDS:
+        return None  # a spec-level refusal
+    if any(isinstance(v, bool) for v in spec.values()) or not isinstance(spec.get("seed", 1), int) \
+            or not -(2**63) <= spec.get("seed", 1) < 2**63:
+        return None
+    beams = spec.get("beams")
+    try:
+        if beams is None:
+            first, last = -1, -1
+        elif isinstance(beams, int):
+            first = last = beams
+        elif isinstance(beams, str):
+            first, last = (int(x) for x in beams.split("-"))
+        else:
+            first, last = (int(x) for x in beams)
+        vals = [float(spec.get(k, 0.0)) for k in ("t_s", "value", "value2", "duration_s")]
+    except (TypeError, ValueError):
+        return None
+    if not all(-(2**15) <= b < 2**15 for b in (first, last)) or not math.isfinite(vals[0]):
+        return None
+    return _raw(target=spec["target"], kind=faults.KINDS[spec["kind"]],
+                start_utime=int(round(vals[0] * 1e6)), value=vals[1], value2=vals[2],
+                duration_s=vals[3], beam_first=first, beam_last=last)
+
+
+def test_python_and_cpp_checkers_agree(tmp_path):
+    """Every table case, and every raw message, through the C++ checker (auvsil_faults
+    --check): the same faults accepted and refused."""
+    import subprocess
+
+    from conftest import BIN
+
+    msgs = [(_unchecked(_spec(c)), r is None) for c, r in CASES]
+    msgs += [(_raw(**fields), ok) for fields, ok in RAW_CASES]
+    checked = 0
+    for i, (msg, ok) in enumerate(msgs):
+        if msg is None:
+            continue  # refused before it can be a message (unknown kind, bad beams)
+        assert (check_fault(msg) == "") is ok, (i, msg.target, msg.kind)
+        log = tmp_path / f"f{i}.lcmlog"
+        faults.write_faults(log, [msg])
+        res = subprocess.run([BIN / "auvsil_faults", "--log", log, "--check"],
+                             capture_output=True, text=True, timeout=10)
+        assert (res.returncode == 0) is ok, (i, msg.target, msg.kind, res.stderr)
+        checked += 1
+    assert checked >= 100

@@ -55,6 +55,16 @@ void print_interface(const NodeBase& node, std::ostream& os) {
   auto specs = node.interface();
   specs.insert(specs.begin(), {kClockChannel, "sim_clock_t", true, 0.0, Need::kLatest,
                                "lockstep ticks from the clock master"});
+  const bool faults = std::any_of(specs.begin(), specs.end(), [](const ChannelSpec& c) {
+    return c.channel == "FAULTS" && c.subscribe;
+  });
+  if (faults) {
+    specs.insert(specs.begin() + 1,
+                 {kSilentChannel, "sim_silent_t", true, 0.0, Need::kLatest,
+                  "null messages of a silenced node: its withheld stamps are not waited for"});
+    specs.push_back({kSilentChannel, "sim_silent_t", false, 0.0, Need::kLatest,
+                     "null messages while this node is silenced by a node:NAME fault"});
+  }
   specs.push_back({kJoinChannel, "node_join_t", false, 0.0, Need::kLatest,
                    "announces this participant until tick 0 (control bus: port + 1)"});
   specs.push_back({kAckChannel, "tick_ack_t", false, node.rate_hz(), Need::kLatest,

@@ -1,0 +1,40 @@
+"""Flight code (gnc, cas) subscribes nothing a real vehicle could not know: no truth
+channel, except STATE_TRUTH for gnc's ideal navigation (the thesis's, 2.3). Read from
+every node's --interface, so a new subscription cannot slip in unseen."""
+
+from __future__ import annotations
+
+import re
+import subprocess
+
+import pytest
+from conftest import BIN
+
+# Channels only the harness may read: the simulation's truth.
+TRUTH = {"STATE_TRUTH", "SONAR_TRUTH", "CLEARANCE_TRUTH"}
+ALLOWED = {"gnc": {"STATE_TRUTH"}, "cas": set()}
+
+
+def subscriptions(binary: str, *args: str) -> set[str]:
+    out = subprocess.run([BIN / binary, "--interface", *args], capture_output=True, text=True,
+                         timeout=10, check=True).stdout
+    block = out.split("\nsubscribes:\n", 1)[1].split("\npublishes:\n", 1)[0]
+    return {m.group(1) for m in re.finditer(r"^\s+([A-Z_]+)\s", block, re.M)}
+
+
+@pytest.mark.parametrize("node", ["gnc", "cas"])
+def test_flight_code_subscribes_no_truth(node):
+    subs = subscriptions(f"auvsil_{node}")
+    assert subs, "no subscriptions parsed"
+    assert subs & TRUTH <= ALLOWED[node], f"{node} subscribes truth: {sorted(subs & TRUTH)}"
+    assert "SONAR_RANGES" in subs  # it does read the sonar, only not its truth
+
+
+def test_sonar_publishes_truth_apart_from_what_it_measures():
+    out = subprocess.run([BIN / "auvsil_sonar", "--interface"], capture_output=True, text=True,
+                         timeout=10, check=True).stdout
+    pubs = out.split("\npublishes:\n", 1)[1]
+    assert "SONAR_TRUTH" in pubs and "SONAR_RANGES" in pubs
+    # The measured message's type carries no label of what was hit.
+    ranges_t = out.split("struct sonar_ranges_t", 1)[1].split("}", 1)[0]
+    assert "_hit" not in ranges_t and "HIT_" not in ranges_t and "status" in ranges_t
