@@ -19,6 +19,13 @@
 #   tools/sil.sh spy [--url URL | RUN_DIR]
 #       Opens lcm-spy on a bus (a running run's folder holds its bus.url), decoding the
 #       auvsil types.
+#   tools/sil.sh replay-into NODES LOG [--out DIR] [--scenario FILE]
+#       Runs NODES (comma-separated: plant, sonar, gnc, cas) in lockstep with auvsil_replay,
+#       which publishes LOG's messages on every channel those nodes do not publish, at
+#       their recorded stamps, up to LOG's last tick; records DIR/run.lcmlog and compares
+#       the nodes' outputs with LOG's (python -m auvsil.replay compare; docs/replay.md).
+#       The scenario: --scenario, else the run folder's scenario.yaml or metrics.json.
+#       Exit 0 identical, 1 different, 2 bad input, 3 the replay run failed.
 set -uo pipefail
 
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -34,8 +41,8 @@ lcm_bin() {
 }
 
 usage() {
-  echo "usage: tools/sil.sh run|demo|replay|spy ..."
-  sed -n '3,22p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
+  echo "usage: tools/sil.sh run|demo|replay|spy|replay-into ..."
+  sed -n '3,28p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
 }
 die() {
   echo "sil.sh: $*" >&2
@@ -112,6 +119,35 @@ on_signal() {
   echo "sil.sh: interrupted, stopping the run" >&2
   stop_all
   exit 130
+}
+
+# Waits for the clock master (CLOCK_PID) while watching the nodes (PIDS, NAMES): a node that
+# exits early ends the run at once, naming it in DEAD. Returns the clock master's exit code.
+DEAD=""
+watch_run() {
+  local out=$1 i rc
+  DEAD=""
+  while kill -0 "$CLOCK_PID" 2>/dev/null; do
+    for i in "${!PIDS[@]}"; do
+      if ! kill -0 "${PIDS[$i]}" 2>/dev/null; then
+        wait "${PIDS[$i]}"
+        rc=$?
+        # 0 = stopped by the clock's STOP; anything else is a failure of that node.
+        if [[ $rc -ne 0 ]] && kill -0 "$CLOCK_PID" 2>/dev/null; then
+          DEAD="${NAMES[$i]} exited with code $rc"
+          echo "sil.sh: $DEAD; see $out/logs/${NAMES[$i]}.log" >&2
+          tail -n 5 "$out/logs/${NAMES[$i]}.log" >&2
+          kill -TERM "$CLOCK_PID" 2>/dev/null
+        fi
+        break 2
+      fi
+    done
+    sleep 0.1
+  done
+  wait "$CLOCK_PID"
+  rc=$?
+  CLOCK_PID=""
+  return $rc
 }
 
 cmd_run() {
@@ -206,26 +242,9 @@ cmd_run() {
     CLOCK_PID=$!
     # Watch the processes: a node that exits early ends the run at once, naming it.
     local dead=""
-    while kill -0 "$CLOCK_PID" 2>/dev/null; do
-      for i in "${!PIDS[@]}"; do
-        if ! kill -0 "${PIDS[$i]}" 2>/dev/null; then
-          wait "${PIDS[$i]}"
-          local rc=$?
-          # 0 = stopped by the clock's STOP; anything else is a failure of that node.
-          if [[ $rc -ne 0 ]] && kill -0 "$CLOCK_PID" 2>/dev/null; then
-            dead="${NAMES[$i]} exited with code $rc"
-            echo "sil.sh: $dead; see $out/logs/${NAMES[$i]}.log" >&2
-            tail -n 5 "$out/logs/${NAMES[$i]}.log" >&2
-            kill -TERM "$CLOCK_PID" 2>/dev/null
-          fi
-          break 2
-        fi
-      done
-      sleep 0.1
-    done
-    wait "$CLOCK_PID"
+    watch_run "$out"
     clock_rc=$?
-    CLOCK_PID=""
+    dead=$DEAD
     stop_all
     if [[ -n $dead ]]; then
       echo "{\"status\": \"failed\", \"reason\": \"$dead\"}" >"$out/clock.json"
@@ -318,11 +337,108 @@ cmd_spy() {
   CLASSPATH="$jar${CLASSPATH:+:$CLASSPATH}" exec "$(lcm_bin lcm-spy)" --lcm-url="$url"
 }
 
+# Drives chosen nodes from a run log (auvsil_replay) and compares their outputs with it.
+cmd_replay_into() {
+  local nodes="" log="" out="" scenario=""
+  while [[ $# -gt 0 ]]; do
+    case "$1" in
+      --out) out=${2:-}; [[ -n $out ]] || die "--out needs a folder"; shift 2 ;;
+      --scenario) scenario=${2:-}; [[ -f $scenario ]] || die "replay-into: no scenario file '$scenario'"; shift 2 ;;
+      --host) die "replay-into: --host is not supported (the nodes run as processes on udpm)" ;;
+      -h|--help) usage; exit 0 ;;
+      -*) usage >&2; die "replay-into: unknown option '$1'" ;;
+      *)
+        if [[ -z $nodes ]]; then nodes=$1
+        elif [[ -z $log ]]; then log=$1
+        else die "replay-into: one node list and one log ('$1')"; fi
+        shift ;;
+    esac
+  done
+  [[ -n $nodes && -n $log ]] || { usage >&2; die "replay-into: give the nodes and a log (replay-into gnc,cas runs/X/run.lcmlog)"; }
+  [[ -f $log ]] || die "replay-into: no log file '$log'"
+  log=$(cd "$(dirname "$log")" && pwd)/$(basename "$log")
+  # The test suite's build (tools/test.sh exports AUVSIL_BUILD_DIR), else the preset's.
+  local bin=$BIN
+  if [[ -n ${AUVSIL_BUILD_DIR:-} ]]; then bin=$AUVSIL_BUILD_DIR/bin; else ensure_built; fi
+  for b in auvsil_clock auvsil_logger auvsil_replay; do
+    [[ -x $bin/$b ]] || { echo "sil.sh: $bin/$b is missing (build failed?)" >&2; exit 1; }
+  done
+  local plan
+  plan=$("$PY" -m auvsil.replay plan "$log" --nodes "$nodes" --bin "$bin" ${scenario:+--scenario "$scenario"} 2>&1) ||
+    die "replay-into: ${plan#error: }"
+  local key value max_time="" skip_channels="" skip_nodes="" periodic="" compare="" gnc_no_cas=0
+  while IFS='=' read -r key value; do
+    case "$key" in
+      nodes) nodes=$value ;;
+      scenario) scenario=$value ;;
+      max_time_s) max_time=$value ;;
+      skip_channels) skip_channels=$value ;;
+      skip_nodes) skip_nodes=$value ;;
+      periodic) periodic=$value ;;
+      compare_channels) compare=$value ;;
+      gnc_no_cas) gnc_no_cas=$value ;;
+      note) echo "replay-into: $value" >&2 ;;
+    esac
+  done <<<"$plan"
+  [[ -n $out ]] || out="$ROOT/runs/replay-${nodes//,/+}-$(date +%Y%m%d-%H%M%S)"
+  mkdir -p "$out/logs" || die "replay-into: cannot create $out"
+  out=$(cd "$out" && pwd)
+  [[ $out/run.lcmlog -ef $log ]] && die "replay-into: --out $out would overwrite the log it replays"
+  [[ -e $out/run.lcmlog && ! -e $out/compare.txt ]] &&
+    die "replay-into: --out $out holds a run's log (not a replay's): choose another folder"
+  rm -f "$out/run.lcmlog" "$out/clock.json" "$out/compare.txt"
+
+  trap on_signal INT TERM
+  local url
+  url=$(new_url)
+  echo "$url" >"$out/bus.url"
+  "$bin/auvsil_logger" --url "$url" --log "$out/run.lcmlog" >"$out/logs/logger.log" 2>&1 &
+  LOGGER_PID=$!
+  sleep 0.2
+  kill -0 "$LOGGER_PID" 2>/dev/null || { cat "$out/logs/logger.log" >&2; die "the logger did not start"; }
+  local n
+  for n in ${nodes//,/ }; do
+    # The repo's config also for binaries built outside it ($AUVSIL_BUILD_DIR).
+    local args=(--url "$url" --scenario "$scenario" --config-dir "${AUVSIL_CONFIG_DIR:-$ROOT/config}")
+    [[ $n == gnc && $gnc_no_cas == 1 ]] && args+=(--no-cas)
+    "$bin/auvsil_$n" "${args[@]}" >"$out/logs/$n.log" 2>&1 &
+    PIDS+=($!)
+    NAMES+=("$n")
+  done
+  "$bin/auvsil_replay" --url "$url" --log "$log" --skip-channels "$skip_channels" \
+    --skip-nodes "$skip_nodes" --periodic "$periodic" >"$out/logs/replay.log" 2>&1 &
+  PIDS+=($!)
+  NAMES+=(replay)
+  "$bin/auvsil_clock" --url "$url" --participants "$nodes,replay,logger" --max-time-s "$max_time" \
+    --summary "$out/clock.json" >"$out/logs/clock.log" 2>&1 &
+  CLOCK_PID=$!
+  local dead clock_rc
+  watch_run "$out"
+  clock_rc=$?
+  dead=$DEAD
+  stop_all
+  trap - INT TERM
+  local status_json
+  status_json=$(cat "$out/clock.json" 2>/dev/null || echo '{"status": "failed", "reason": "no summary"}')
+  [[ -n $dead ]] && { status_json="{\"status\": \"failed\", \"reason\": \"$dead\"}"; clock_rc=1; }
+  echo "replay-into $nodes from $log: $status_json"
+  [[ -s $out/run.lcmlog ]] || { echo "sil.sh: the replay wrote no log" >&2; return 3; }
+  "$PY" -m auvsil.replay compare "$out/run.lcmlog" "$log" --channels "$compare" | tee "$out/compare.txt"
+  local cmp_rc=${PIPESTATUS[0]}
+  echo "recorded: $out/run.lcmlog"
+  if [[ $clock_rc -ne 0 ]]; then
+    echo "sil.sh: the replay run did not finish normally: $status_json (logs: $out/logs)" >&2
+    return 3
+  fi
+  return "$cmp_rc"
+}
+
 case "${1:-}" in
   run) shift; cmd_run "$@"; exit $? ;;
   demo) shift; cmd_demo "$@" ;;
   replay) shift; cmd_replay "$@" ;;
   spy) shift; cmd_spy "$@" ;;
+  replay-into) shift; cmd_replay_into "$@"; exit $? ;;
   -h|--help|help) usage ;;
   "") usage >&2; exit 2 ;;
   *) usage >&2; die "unknown command '$1'" ;;

@@ -34,7 +34,10 @@ bool is_finite(const GuidanceInput& g) {
 }
 
 CollisionAvoidance::CollisionAvoidance(CasParams params)
-    : p_(std::move(params)), ice_(p_.ice_max_overhang_rad, p_.ice_max_roll_rad) {
+    : p_(std::move(params)),
+      ice_(p_.ice_max_overhang_rad, p_.ice_max_roll_rad,
+           {p_.ice_run_beams, p_.ice_confirm_scans, p_.ice_confirm_tolerance_m,
+            p_.ice_provisional_max_roll_rad}) {
   p_.validate();
   (void)edge_gains(p_, p_.nominal_speed_mps);  // throws when the yaw model cannot be placed
   mode_ = p_.enabled ? Mode::kTransit : Mode::kDisabled;
@@ -151,7 +154,7 @@ CasOutput CollisionAvoidance::step(int64_t now_us, const VehicleState& state_in,
   } else {
     usable_since_s_ = -1.0;
   }
-  const std::array<bool, kFlsBeams> ice = ice_beams(m, p_.ice_max_overhang_rad);
+  const std::array<bool, kFlsBeams> ice = ice_beams(m, p_.ice_max_overhang_rad, p_.ice_run_beams);
   const double min_depth =
       min_depth_m(ice_.detected(), std::max(0.0, ice_.ice_depth_m()), p_.min_surface_distance_m);
   // The reflexive climb (and the room for it) also stays below ice held before the last

@@ -20,47 +20,106 @@ PairClass classify_pair(const FlsPoint& upper, const FlsPoint& lower, double max
 }
 
 namespace {
-// Table 10.6: search pairs from the top; returns the number of leading ice pairs and the
-// deepest point among them.
-int search(const SonarMeasurements& s, double max_overhang_rad, double* depth,
+// The line through a run of fan points (total least squares: a wall is as well posed as a
+// level roof), classified as classify_pair does for two points (figure 10.3).
+PairClass classify_run(const FlsPoint* const* pts, int n, double max_overhang_rad) {
+  double sc = 0.0, zc = 0.0;
+  for (int i = 0; i < n; ++i) sc += pts[i]->forward_m, zc += pts[i]->ned_rel_m.z();
+  sc /= n, zc /= n;
+  double sss = 0.0, szz = 0.0, ssz = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double ds = pts[i]->forward_m - sc, dz = pts[i]->ned_rel_m.z() - zc;
+    sss += ds * ds, szz += dz * dz, ssz += ds * dz;
+  }
+  const double theta = 0.5 * std::atan2(2.0 * ssz, sss - szz);  // line direction from s
+  const double ds = std::cos(theta), dz = std::sin(theta);
+  if (std::abs(ds) < 1e-9) return PairClass::kBottom;  // vertical: never passes the vehicle
+  const double gradient = std::atan2(std::abs(dz), std::abs(ds));
+  const double z_at_vehicle = zc - dz / ds * sc;
+  return z_at_vehicle < 0.0 && gradient < max_overhang_rad ? PairClass::kIce : PairClass::kBottom;
+}
+
+// Table 10.6: from the top beam down, runs of `run` consecutive echoes (run = 2: the
+// thesis's pairs) classified by their fitted line; the search stops at the first bottom
+// run or at a beam without an echo. Returns the number of leading ice runs and the deepest
+// point among them.
+int search(const SonarMeasurements& s, double max_overhang_rad, int run, double* depth,
            std::array<bool, kFlsBeams>* marks) {
   if (!s.usable || s.fls_configuration != FlsConfiguration::kVertical) return 0;
-  // From the top beam down: sonar_ranges_t orders a vertical fan from the lowest beam (index
-  // 0) up, so an invalid beam keeps its place and ends the search.
-  int pairs = 0;
-  double deepest = -1e300;
-  for (int k = kFlsBeams - 1; k > 0; --k) {
-    const FlsPoint& up = s.fls[k];
-    const FlsPoint& lo = s.fls[k - 1];
-    // A beam at max range (no echo) or invalid ends the search.
-    if (classify_pair(up, lo, max_overhang_rad) != PairClass::kIce) break;  // bottom: stop
-    deepest = std::max({deepest, up.ice_depth_m, lo.ice_depth_m});          // lowest of the two
-    if (marks) (*marks)[k] = (*marks)[k - 1] = true;
-    ++pairs;
+  // sonar_ranges_t orders a vertical fan from the lowest beam (index 0) up; a beam at max
+  // range or invalid keeps its place and ends the search.
+  std::array<const FlsPoint*, kFlsBeams> top{};
+  std::array<int, kFlsBeams> index{};
+  int n = 0;
+  for (int k = kFlsBeams - 1; k >= 0 && s.fls[k].valid && s.fls[k].echo; --k) {
+    top[n] = &s.fls[k];
+    index[n++] = k;
   }
-  if (pairs > 0 && depth) *depth = deepest;
-  return pairs;
+  const int w = std::min(run, n);
+  if (w < 2) return 0;
+  int runs = 0;
+  double deepest = -1e300;
+  for (int first = 0; first + w <= n; ++first) {
+    if (classify_run(&top[first], w, max_overhang_rad) != PairClass::kIce) break;  // bottom
+    for (int i = first; i < first + w; ++i) {
+      deepest = std::max(deepest, top[i]->ice_depth_m);
+      if (marks) (*marks)[index[i]] = true;
+    }
+    ++runs;
+  }
+  if (runs > 0 && depth) *depth = deepest;
+  return runs;
 }
 }  // namespace
 
-std::optional<double> scan_ice_depth(const SonarMeasurements& sonar, double max_overhang_rad) {
+std::optional<double> scan_ice_depth(const SonarMeasurements& sonar, double max_overhang_rad,
+                                     int run_beams) {
   double d = 0.0;
-  if (search(sonar, max_overhang_rad, &d, nullptr) == 0) return std::nullopt;
+  if (search(sonar, max_overhang_rad, run_beams, &d, nullptr) == 0) return std::nullopt;
   return d;
 }
 
-std::array<bool, kFlsBeams> ice_beams(const SonarMeasurements& sonar, double max_overhang_rad) {
+std::array<bool, kFlsBeams> ice_beams(const SonarMeasurements& sonar, double max_overhang_rad,
+                                      int run_beams) {
   std::array<bool, kFlsBeams> marks{};
-  search(sonar, max_overhang_rad, nullptr, &marks);
+  search(sonar, max_overhang_rad, run_beams, nullptr, &marks);
   return marks;
 }
 
+std::optional<double> IceDetector::confirmed(std::deque<std::optional<double>>& recent,
+                                             const std::optional<double>& d) const {
+  recent.push_back(d);
+  while (static_cast<int>(recent.size()) > confirm_.scans) recent.pop_front();
+  // Confirmed when the last `scans` scans all saw ice at depths within the tolerance; their
+  // mean is the confirmed depth (a single noisy scan moves nothing).
+  if (static_cast<int>(recent.size()) < confirm_.scans) return std::nullopt;
+  double lo = 1e300, hi = -1e300, sum = 0.0;
+  for (const auto& r : recent) {
+    if (!r) return std::nullopt;
+    lo = std::min(lo, *r), hi = std::max(hi, *r), sum += *r;
+  }
+  if (hi - lo > confirm_.tolerance_m) return std::nullopt;
+  return sum / static_cast<double>(recent.size());
+}
+
 std::optional<double> IceDetector::update(const SonarMeasurements& sonar) {
-  if (std::abs(sonar.roll_rad) > max_roll_rad_) return std::nullopt;
-  const auto d = scan_ice_depth(sonar, max_overhang_rad_);
-  if (d) {
-    // Continuous update: keep the deepest ice seen (10.4).
-    if (!ice_depth_m_ || *d > *ice_depth_m_) ice_depth_m_ = *d;
+  const double roll = std::abs(sonar.roll_rad);
+  const bool level = roll <= max_roll_rad_;
+  if (!level && !(roll <= confirm_.provisional_max_roll_rad && !ice_depth_m_)) return std::nullopt;
+  const auto d = scan_ice_depth(sonar, max_overhang_rad_, confirm_.run_beams);
+  if (level) {
+    if (const auto c = confirmed(recent_, d)) {
+      // Continuous update: keep the deepest ice seen (10.4); a level estimate replaces a
+      // provisional one from rolled scans, deeper or not.
+      if (!ice_depth_m_ || provisional_ || *c > *ice_depth_m_) ice_depth_m_ = *c;
+      provisional_ = false;
+      ever_ = true;
+    }
+  } else if (const auto c = confirmed(recent_rolled_, d)) {
+    // No ice held and the vehicle rolled (a climbing turn): take the rolled scans' ice,
+    // provisionally, rather than climb blind into it.
+    ice_depth_m_ = *c;
+    provisional_ = true;
     ever_ = true;
   }
   return d;

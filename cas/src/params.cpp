@@ -81,6 +81,10 @@ void CasParams::validate() const {
   check("edge_turn_lag_s", edge_turn_lag_s, 0.0, 60.0);
   check_deg("ice_max_roll_deg", ice_max_roll_rad, 0.0, 1.5707963267948966);
   check_deg("ice_max_overhang_deg", ice_max_overhang_rad, 0.0, pi / 2);
+  check("ice_run_beams", ice_run_beams, 2, 10);
+  check("ice_confirm_scans", ice_confirm_scans, 1, 10);
+  check("ice_confirm_tolerance_m", ice_confirm_tolerance_m, 0.0, 50.0);
+  check_deg("ice_provisional_max_roll_deg", ice_provisional_max_roll_rad, 0.0, pi / 2);
   check("sonar_max_age_s", sonar_max_age_s, 0.01, 60.0);
   check("sonar_min_valid_fls_fraction", sonar_min_valid_fls_fraction, 0.0, 1.0);
   check("sonar_loss_grace_s", sonar_loss_grace_s, 0.0, 60.0);

@@ -32,6 +32,15 @@ double num(const YAML::Node& n, const std::string& key) {
   {                                                                                \
 #key, [](const YAML::Node& n, CasParams& p) { p.field = num(n, #key) * kDeg; } \
   }
+#define CAS_I(name, lo, hi)                                                             \
+  {                                                                                     \
+#name, [](const YAML::Node& n, CasParams& p) {                                        \
+     const double v = num(n, #name);                                                     \
+     if (v != std::floor(v) || v < (lo) || v > (hi))                                     \
+       throw ParamError("key '" #name "' must be an integer in [" #lo ", " #hi "]");    \
+     p.name = static_cast<int>(v);                                                       \
+   } \
+  }
 #define CAS_B(name)                                                     \
   {                                                                     \
 #name, [](const YAML::Node& n, CasParams& p) {                        \
@@ -107,6 +116,10 @@ const std::vector<Key>& keys() {
       CAS_D(edge_time_constant_ratio),
       CAS_DEG(ice_max_overhang_deg, ice_max_overhang_rad),
       CAS_DEG(ice_max_roll_deg, ice_max_roll_rad),
+      CAS_I(ice_run_beams, 2, 10),
+      CAS_I(ice_confirm_scans, 1, 10),
+      CAS_D(ice_confirm_tolerance_m),
+      CAS_DEG(ice_provisional_max_roll_deg, ice_provisional_max_roll_rad),
       CAS_D(sonar_max_age_s),
       CAS_D(sonar_min_valid_fls_fraction),
       CAS_D(sonar_loss_grace_s),

@@ -27,3 +27,7 @@ target_link_libraries(auvsil_faults PRIVATE auvsil_runtime)
 # The run logger (a lockstep participant; lcm-logger format).
 add_executable(auvsil_logger src/logger_main.cpp)
 target_link_libraries(auvsil_logger PRIVATE auvsil_runtime)
+
+# Replays a run log into chosen nodes (tools/sil.sh replay-into; docs/replay.md).
+add_executable(auvsil_replay src/replay_main.cpp)
+target_link_libraries(auvsil_replay PRIVATE auvsil_runtime)

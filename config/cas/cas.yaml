@@ -78,6 +78,11 @@ edge_time_constant_ratio: 8.0  # outer loop 8x slower than the heading loop (7.1
 # ---- ice detection (10.4) ---------------------------------------------------------------
 ice_max_overhang_deg: 70.0
 ice_max_roll_deg: 1.0          # FLS scans taken at more roll are not used for the ice depth (15 deg beam width)
+ice_run_beams: 5               # echoes classified together by a fitted line (2 = the thesis's pairs)
+ice_confirm_scans: 2           # consecutive scans that must see the ice ...
+ice_confirm_tolerance_m: 2.0   # ... at depths this close before the depth limit moves
+ice_provisional_max_roll_deg: 45.0  # no ice held: scans rolled up to this set a provisional
+                                    # ice depth (a climbing turn must not climb blind into ice)
 
 # ---- sonar validation and safe hold ------------------------------------------------------
 sonar_max_age_s: 0.35

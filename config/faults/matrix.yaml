@@ -47,10 +47,12 @@ cases:
     why: "0.5 m extra range noise on every beam near the wall"
     faults: [{t_s: 0.5, target: fls, kind: noise, value: 0.5}]
     expect: {completed: true, min_reflexive: 1}
-    known_defect: >-
-      noisy adjacent-beam pairs on the wall pass as an overhang (thesis 10.4 pairs one
-      degree apart), phantom ice is held at 143 m, the depth limit below it pins the
-      vehicle against the wall and it touches the bottom (issue 11: robust ice detection)
+  - name: fls_noise_under_ice
+    scenario: level_ice
+    runner: host
+    why: "0.3 m extra range noise on every beam under level ice: the ice is still found, no phantom"
+    faults: [{t_s: 0.5, target: fls, kind: noise, value: 0.3}]
+    expect: {completed: true}
   - name: fls_ghost_inside_critical_distance
     scenario: rugged_terrain
     runner: host

@@ -1,6 +1,8 @@
 // Sonar validation and ice detection (thesis 10.4) on synthetic beam sets.
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include <cmath>
 #include <limits>
 
@@ -256,4 +258,93 @@ TEST(IceDetection, NoIceFromOpenWaterOrBottomOnlyOrHorizontalFan) {
 }
 
 }  // namespace
+// ---- range noise (not in the thesis): runs of beams and confirmation over scans -------------
+
+SonarMeasurements noisy_scan(const test::Solid& solid, const VehicleState& s, double sigma_m,
+                             std::mt19937& rng) {
+  test::SyntheticSonar sonar;
+  CasParams p;
+  p.fls_beam_across_rad = 0.0;
+  SonarFrame f = sonar.frame(solid, s, 0, false);
+  std::normal_distribution<double> n(0.0, sigma_m);
+  for (auto& r : f.fls)
+    if (r.status == static_cast<int8_t>(Status::kValid)) r.range_m += n(rng);
+  return preprocess_sonar(f, s, 50'000, p);
+}
+
+TEST(IceDetection, NoisyWallPassesAsIceInPairsButNotInRunsOfFive) {
+  // A wall 30 m ahead rising to 5 m below the surface, vehicle at 40 m: every beam on it.
+  const test::Solid wall = [](double n, double, double z) { return n >= 30.0 && z >= 5.0; };
+  const VehicleState s = test::level_state(40);
+  std::mt19937 rng(4);
+  int pairs = 0, runs = 0;
+  IceDetector det(70 * kDeg, 1 * kDeg, {5, 2, 2.0, 0.0});
+  for (int k = 0; k < 300; ++k) {
+    const SonarMeasurements m = noisy_scan(wall, s, 0.3, rng);
+    pairs += scan_ice_depth(m, 70 * kDeg, 2).has_value();
+    runs += scan_ice_depth(m, 70 * kDeg, 5).has_value();
+    det.update(m);
+  }
+  EXPECT_GT(pairs, 30);  // the thesis's pairs, 0.5 m apart, see phantom ice in noise
+  EXPECT_LT(runs * 5, pairs) << runs << " of 300 scans";  // runs of five, far fewer...
+  EXPECT_FALSE(det.detected());  // ...and never two scans running: no ice held
+  // Noise-free, both say bottom.
+  EXPECT_FALSE(scan_ice_depth(scan(wall, s), 70 * kDeg, 2).has_value());
+}
+
+TEST(IceDetection, NoisyLevelIceIsStillFoundInRunsOfFive) {
+  const test::Solid ice = [](double, double, double z) { return z <= 30.0 || z >= 120.0; };
+  const VehicleState s = test::level_state(43);  // the top beams only reach the ice
+  std::mt19937 rng(5);
+  IceDetector det(70 * kDeg, 1 * kDeg, {5, 2, 2.0, 0.0});
+  int found = 0;
+  for (int k = 0; k < 100; ++k) {
+    const SonarMeasurements m = noisy_scan(ice, s, 0.15, rng);
+    found += scan_ice_depth(m, 70 * kDeg, 5).has_value();
+    det.update(m);
+  }
+  EXPECT_GT(found, 90);
+  ASSERT_TRUE(det.detected());
+  EXPECT_NEAR(det.ice_depth_m(), 30.0, 0.6);  // the deepest of means of two noisy scans
+}
+
+TEST(IceDetection, ConfirmationNeedsConsecutiveAgreeingScans) {
+  const auto level = [](double depth) {
+    return [depth](double, double, double z) { return z <= depth || z >= 150.0; };
+  };
+  const test::Solid open = [](double, double, double z) { return z >= 150.0; };
+  const VehicleState s = test::level_state(45);
+  IceDetector det(70 * kDeg, 1 * kDeg, {2, 2, 2.0, 0.0});
+  det.update(scan(level(30), s));
+  EXPECT_FALSE(det.detected());  // one scan is not enough
+  det.update(scan(open, s));
+  det.update(scan(level(30), s));
+  EXPECT_FALSE(det.detected());  // not consecutive
+  det.update(scan(level(33), s));
+  EXPECT_FALSE(det.detected());  // consecutive, 3 m apart: more than the tolerance
+  det.update(scan(level(34), s));
+  ASSERT_TRUE(det.detected());
+  EXPECT_NEAR(det.ice_depth_m(), 33.5, 0.05);  // their mean
+}
+
+TEST(IceDetection, RolledScansGiveProvisionalIceUntilALevelOne) {
+  const auto level = [](double depth) {
+    return [depth](double, double, double z) { return z <= depth || z >= 150.0; };
+  };
+  VehicleState rolled = test::level_state(45);
+  rolled.roll_rad = 20 * kDeg;
+  IceDetector thesis(70 * kDeg, 1 * kDeg);
+  thesis.update(scan(level(30), rolled));
+  EXPECT_FALSE(thesis.detected());  // the thesis's detector ignores rolled scans
+  IceDetector det(70 * kDeg, 1 * kDeg, {2, 1, 2.0, 45 * kDeg});
+  det.update(scan(level(30), rolled));
+  ASSERT_TRUE(det.detected());
+  EXPECT_TRUE(det.provisional());
+  det.update(scan(level(28), test::level_state(45)));  // a level scan replaces it, shallower too
+  EXPECT_FALSE(det.provisional());
+  EXPECT_NEAR(det.ice_depth_m(), 28.0, 0.05);
+  det.update(scan(level(35), rolled));  // ice held: rolled scans change nothing
+  EXPECT_NEAR(det.ice_depth_m(), 28.0, 0.05);
+}
+
 }  // namespace auvsil::cas

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "auvsil/runtime/fault_replayer.hpp"
 #include "auvsil/runtime/lockstep.hpp"
 
 namespace auvsil::runtime {
@@ -69,25 +70,12 @@ void NodeDriver::take_faults(int64_t t_us) {
   Input<fault_t>& in = *node_.fault_input_;
   in.advance_to(t_us, -1);
   for (const fault_t& m : in.fresh()) {
-    faults::Fault f;
-    f.start_us = m.start_utime;
-    f.target = m.target;
-    f.kind = static_cast<faults::Kind>(m.kind);
-    f.value = m.value;
-    f.value2 = m.value2;
-    f.duration_s = m.duration_s;
-    f.beam_first = m.beam_first;
-    f.beam_last = m.beam_last;
-    f.seed = static_cast<uint64_t>(m.seed);
+    const faults::Fault f = fault_from_message(m);
     const faults::Owner owner = faults::owner_of(f.target);
     const bool mine = owner != faults::Owner::kNone && owner == node_.fault_owner();
     if (!mine && owner != faults::Owner::kRuntime && owner != faults::Owner::kNone) continue;
     FaultCounters& c = node_.fault_counters_;
-    if (m.kind < 0 || m.kind >= faults::kKindCount) f.kind = faults::Kind::kClear;
-    const std::string why = m.kind < 0 || m.kind >= faults::kKindCount
-                                ? "fault on '" + f.target + "': unknown kind " +
-                                      std::to_string(static_cast<int>(m.kind))
-                                : faults::check(f);
+    const std::string why = fault_refusal(m);
     if (!why.empty()) {
       ++c.rejected;
       std::fprintf(stderr, "[%s] fault refused at t=%.3f s: %s\n", node_.name().c_str(),

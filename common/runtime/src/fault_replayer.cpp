@@ -15,6 +15,27 @@ constexpr int64_t kLeadUs = 1'000'000;  // publish a fault 1 s of simulated time
 
 }  // namespace
 
+faults::Fault fault_from_message(const fault_t& m) {
+  faults::Fault f;
+  f.start_us = m.start_utime;
+  f.target = m.target;
+  f.kind = m.kind >= 0 && m.kind < faults::kKindCount ? static_cast<faults::Kind>(m.kind)
+                                                      : faults::Kind::kClear;
+  f.value = m.value;
+  f.value2 = m.value2;
+  f.duration_s = m.duration_s;
+  f.beam_first = m.beam_first;
+  f.beam_last = m.beam_last;
+  f.seed = static_cast<uint64_t>(m.seed);
+  return f;
+}
+
+std::string fault_refusal(const fault_t& m) {
+  if (m.kind < 0 || m.kind >= faults::kKindCount)
+    return "fault on '" + m.target + "': unknown kind " + std::to_string(static_cast<int>(m.kind));
+  return faults::check(fault_from_message(m));
+}
+
 std::vector<fault_t> read_fault_log(const std::string& path) {
   lcm::LogFile log(path, "r");
   if (!log.good()) throw ConfigError(path + ": cannot read the fault log");
@@ -29,18 +50,7 @@ std::vector<fault_t> read_fault_log(const std::string& path) {
       throw ConfigError(where +
                         " is not a fault_t (a log from an older auvsil? rewrite it "
                         "with python -m auvsil.faults)");
-    faults::Fault g;
-    g.start_us = f.start_utime;
-    g.target = f.target;
-    g.kind = static_cast<faults::Kind>(f.kind);
-    g.value = f.value;
-    g.value2 = f.value2;
-    g.duration_s = f.duration_s;
-    g.beam_first = f.beam_first;
-    g.beam_last = f.beam_last;
-    const std::string why = f.kind < 0 || f.kind >= faults::kKindCount
-                                ? "unknown kind " + std::to_string(static_cast<int>(f.kind))
-                                : faults::check(g);
+    const std::string why = fault_refusal(f);
     if (!why.empty()) throw ConfigError(where + ": " + why);
     out.push_back(f);
   }

@@ -100,6 +100,10 @@ struct CasParams {
   // ---- ice detection (10.4) -------------------------------------------------
   double ice_max_overhang_rad = 1.2217304763960306;  // overhangs under 70 deg are ice
   double ice_max_roll_rad = 0.017453292519943295;    // scans rolled more are not used (1 deg)
+  int ice_run_beams = 2;                      // consecutive echoes classified together (2: pairs)
+  int ice_confirm_scans = 1;                  // consecutive scans that must agree on the ice
+  double ice_confirm_tolerance_m = 2.0;       // ... to within this
+  double ice_provisional_max_roll_rad = 0.0;  // rolled scans may set a provisional ice depth
 
   // ---- sonar validation -----------------------------------------------------
   double sonar_max_age_s = 0.35;              // older sonar data is stale

@@ -11,9 +11,15 @@
 #include <vector>
 
 #include "auvsil/fault_t.hpp"
+#include "auvsil/faults/faults.hpp"
 #include "auvsil/runtime/node.hpp"
 
 namespace auvsil::runtime {
+
+// A fault_t as the fault model's Fault, and why it is refused ("" = applicable): an
+// unknown kind, or what faults::check says.
+faults::Fault fault_from_message(const fault_t& m);
+std::string fault_refusal(const fault_t& m);
 
 // The FAULTS events of a log, checked, in start order. Throws ConfigError naming the event.
 std::vector<fault_t> read_fault_log(const std::string& path);

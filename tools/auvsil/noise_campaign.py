@@ -1,0 +1,119 @@
+"""Sonar-noise campaign: the thesis scenarios under seeded range noise and dropouts,
+counted strictly (completed, no contact, never inside the critical distance).
+
+    python -m auvsil.noise_campaign [--level fls|mild] [--seeds N] [--first-seed K]
+                                    [--scenarios a,b] [--workers 2] [--out DIR]
+                                    [--table FILE]
+
+Levels (the scenario's ``sonar.noise`` block, applied to every sonar):
+  fls   range sigma 0.1 m + 0.5 % of range, 5 % dropouts (FLS-class, issue 11's stress level)
+  mild  range sigma 0.05 m + 0.2 % of range, 1 % dropouts
+
+Each scenario runs N times, run i with the scenario seed
+``auvsil.sweep.run_seed(K, i)`` (the seed draws the noise), through ``auvsil.sweep``
+(runner host, the memq lockstep host); a Markdown table of
+outcomes per scenario is printed, and written to FILE with ``--table``. Exit 0 when every
+run succeeded strictly, 1 otherwise.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import tempfile
+from pathlib import Path
+
+import yaml
+
+from .sweep import run_sweep
+
+REPO = Path(__file__).resolve().parents[2]
+THESIS = ("rugged_terrain", "rugged_islet", "extreme_terrain", "vertical_obstacle", "level_ice",
+          "varying_ice", "waypoint_in_obstacle")
+LEVELS = {
+    "fls": {"enabled": True, "range_sigma_m": 0.1, "range_sigma_fraction": 0.005,
+            "dropout_probability": 0.05},
+    "mild": {"enabled": True, "range_sigma_m": 0.05, "range_sigma_fraction": 0.002,
+             "dropout_probability": 0.01},
+}
+
+
+def strict(run: dict) -> bool:
+    m = run.get("metrics") or {}
+    return (run.get("status") == "ok" and bool(m.get("completed")) and not m.get("collided")
+            and (m.get("critical_violation_s") or 0.0) == 0.0)
+
+
+def campaign(level="fls", seeds=10, first_seed=1, scenarios=THESIS, workers=2, out=None):
+    out = Path(out or tempfile.mkdtemp(prefix="noise_campaign_")).absolute()
+    out.mkdir(parents=True, exist_ok=True)
+    rows = []
+    for name in scenarios:
+        spec = {"name": f"noise_{level}_{name}",
+                "scenario": str(REPO / "config" / "scenarios" / f"{name}.yaml"),
+                "runs": seeds, "seed": first_seed, "workers": workers, "runner": "host",
+                "vary": {"seed": "run_seed", "sonar.noise": {"value": LEVELS[level]}}}
+        path = out / f"{name}.yaml"
+        path.write_text(yaml.safe_dump(spec, sort_keys=False))
+        run_sweep(path, out=out / name, workers=workers, progress=False)
+        runs = json.loads((out / name / "summary.json").read_text())["runs"]
+        ok = [strict(r) for r in runs]
+        ms = [r.get("metrics") or {} for r in runs]
+        rows.append({
+            "scenario": name, "runs": len(runs), "strict_success": sum(ok),
+            "completed": sum(bool(m.get("completed")) for m in ms),
+            "contact": sum(bool(m.get("collided")) for m in ms),
+            "breach": sum((m.get("critical_violation_s") or 0) > 0 for m in ms),
+            "least_clearance_m": min((m.get("min_clearance_m") for m in ms
+                                      if m.get("min_clearance_m") is not None), default=None),
+            "failed_seeds": [r.get("seed") for r, good in zip(runs, ok, strict=True) if not good],
+        })
+    return rows
+
+
+def table(rows, level) -> str:
+    n = LEVELS[level]
+    lines = [f"Sonar noise `{level}`: range sigma {n['range_sigma_m']} m + "
+             f"{100 * n['range_sigma_fraction']:g} % of range, "
+             f"{100 * n['dropout_probability']:g} % dropouts.", "",
+             "| scenario | runs | strict success | completed | contact | inside critical | "
+             "least clearance [m] | seeds that failed |", "|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lc = r["least_clearance_m"]
+        lines.append(f"| {r['scenario']} | {r['runs']} | {r['strict_success']} | "
+                     f"{r['completed']} | {r['contact']} | {r['breach']} | "
+                     f"{'-' if lc is None else f'{lc:.1f}'} | "
+                     f"{', '.join(map(str, r['failed_seeds'])) or '-'} |")
+    tot = sum(r["runs"] for r in rows)
+    good = sum(r["strict_success"] for r in rows)
+    lines += ["", f"{good} of {tot} runs succeed strictly (completed, no contact, never inside "
+              "the critical distance)."]
+    return "\n".join(lines) + "\n"
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m auvsil.noise_campaign", description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--level", choices=sorted(LEVELS), default="fls")
+    ap.add_argument("--seeds", type=int, default=10)
+    ap.add_argument("--first-seed", type=int, default=1)
+    ap.add_argument("--scenarios", default=",".join(THESIS))
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--out")
+    ap.add_argument("--table")
+    a = ap.parse_args(argv)
+    names = a.scenarios.split(",")
+    unknown = [s for s in names if not (REPO / "config" / "scenarios" / f"{s}.yaml").exists()]
+    if unknown or a.seeds < 1:
+        ap.error(f"unknown scenarios {unknown}" if unknown else "--seeds must be >= 1")
+    rows = campaign(a.level, a.seeds, a.first_seed, names, a.workers, a.out)
+    text = table(rows, a.level)
+    print(text, end="")
+    if a.table:
+        Path(a.table).write_text(text)
+    return 0 if all(r["strict_success"] == r["runs"] for r in rows) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
