@@ -30,11 +30,14 @@ fls:                              # forward-looking sonar: 45 beams of 1 x 15 de
   tilt_deg: 0.0                   # depression of the fan centre
   azimuth_deg: 0.0
 
-noise:                            # seeded range noise and dropouts; off = thesis (noise-free)
+noise:                            # seeded sensor model; off = thesis (noise-free). docs/faults.md
   enabled: false
   range_sigma_m: 0.05             # [m] constant part of the standard deviation
   range_sigma_fraction: 0.002     # [-] part proportional to range
-  dropout_probability: 0.0        # [-] per return (HIT_INVALID)
+  dropout_probability: 0.0        # [-] per return (STATUS_INVALID)
+  grazing_dropout_deg: 0.0        # echoes met more than this from the surface normal are lost (0 = off)
+  spurious_probability: 0.0       # [-] per return: a spurious echo (ghost) instead
+  spurious_min_range_m: 1.0       # [m] ghosts lie uniformly from here to max range
   seed: 1
 
 image:                            # FLS_IMAGE fan picture (5 Hz)

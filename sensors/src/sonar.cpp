@@ -83,6 +83,12 @@ void SonarConfig::validate() const {
        "noise range_sigma_fraction must be in [0, 1]");
   need(noise.dropout_probability >= 0.0 && noise.dropout_probability <= 1.0,
        "noise dropout_probability must be in [0, 1]");
+  need(noise.grazing_dropout_rad >= 0.0 && noise.grazing_dropout_rad <= 0.5 * std::numbers::pi,
+       "noise grazing_dropout_deg must be in [0, 90] (0 = off)");
+  need(noise.spurious_probability >= 0.0 && noise.spurious_probability <= 1.0,
+       "noise spurious_probability must be in [0, 1]");
+  need(noise.spurious_min_range_m >= 0.0 && noise.spurious_min_range_m < max_range_m,
+       "noise spurious_min_range_m must be in [0, max_range_m)");
 }
 
 Eigen::Vector3d fls_direction_body(const FlsMount& m, double in_fan, double across) {
@@ -148,6 +154,7 @@ Return shortest_range(const world::World& world, const Eigen::Matrix3d& r, const
         (best.kind == ReturnKind::kNone || h.range_m < best.range_m)) {
       best.range_m = h.range_m;
       best.kind = static_cast<ReturnKind>(h.kind);
+      best.incidence_rad = std::acos(std::min(1.0, std::fabs(h.normal_ned.dot(r * l.dir_body))));
     }
   }
   return best;
@@ -163,8 +170,12 @@ SonarReadings SonarModel::measure(const world::World& world, const Pose& pose,
   const Eigen::Matrix3d r = math::rotation_body_to_ned(pose.roll_rad, pose.pitch_rad, pose.yaw_rad);
   const Eigen::Vector3d p(pose.north_m, pose.east_m, pose.depth_m);
   const auto single = [&](const Line& l) {
-    const world::RayHit h = world.cast_ray(p + r * l.origin_body_m, r * l.dir_body, rmax);
-    return Return{h.range_m, static_cast<ReturnKind>(h.kind)};
+    const Eigen::Vector3d dir = r * l.dir_body;
+    const world::RayHit h = world.cast_ray(p + r * l.origin_body_m, dir, rmax);
+    const double inc = h.kind == world::HitKind::kNone
+                           ? 0.0
+                           : std::acos(std::min(1.0, std::fabs(h.normal_ned.dot(dir))));
+    return Return{h.range_m, static_cast<ReturnKind>(h.kind), inc};
   };
   out.vertical_altimeter = single(valt_);
   out.forward_altimeter = single(falt_);
@@ -181,17 +192,29 @@ SonarReadings SonarModel::measure(const world::World& world, const Pose& pose,
     std::mt19937_64 rng(splitmix(n.seed ^ splitmix(noise_key)));
     std::normal_distribution<double> gauss(0.0, 1.0);
     std::uniform_real_distribution<double> uni(0.0, 1.0);
+    const bool ghosts = n.spurious_probability > 0.0;
     auto perturb = [&](Return& ret) {
-      // Draw the same numbers whatever the outcome, so one return's fate does not shift the others.
+      // Draw the same numbers whatever the outcome, so one return's fate does not shift the
+      // others (the ghost draws only when ghosts are on: runs without them stay as they were).
       const double u = uni(rng), g = gauss(rng);
-      if (u < n.dropout_probability) {
+      const double ug = ghosts ? uni(rng) : 1.0, ur = ghosts ? uni(rng) : 0.0;
+      const bool echo = ret.kind == ReturnKind::kBottom || ret.kind == ReturnKind::kIce;
+      if (u < n.dropout_probability ||
+          (echo && n.grazing_dropout_rad > 0.0 && ret.incidence_rad > n.grazing_dropout_rad)) {
         ret = {rmax, ReturnKind::kInvalid};
         ++out.noise_dropouts;
         return;
       }
-      if (ret.kind == ReturnKind::kBottom || ret.kind == ReturnKind::kIce) {
+      if (echo) {
         const double sigma = n.range_sigma_m + n.range_sigma_fraction * ret.range_m;
         ret.range_m = std::clamp(ret.range_m + sigma * g, 0.0, rmax);
+      }
+      if (ug < n.spurious_probability) {
+        const double ghost = n.spurious_min_range_m + ur * (rmax - n.spurious_min_range_m);
+        if (!echo || ghost < ret.range_m) {
+          ret = {ghost, ReturnKind::kEcho};
+          ++out.spurious_echoes;
+        }
       }
     };
     perturb(out.vertical_altimeter);
@@ -316,7 +339,7 @@ void to_truth_message(const SonarReadings& s, sonar_truth_t& msg) {
   }
   msg.faulted_returns = s.faulted_returns;
   msg.noise_dropouts = s.noise_dropouts;
-  msg.spurious_echoes = 0;
+  msg.spurious_echoes = s.spurious_echoes;
 }
 
 }  // namespace auvsil::sensors

@@ -63,13 +63,18 @@ void apply_sonar_yaml(const config::Node& n, SonarFileConfig& cfg) {
     m.azimuth_rad = kDeg * f->number_or("azimuth_deg", m.azimuth_rad / kDeg, -180.0, 180.0);
   }
   if (auto z = n.maybe_child("noise")) {
-    z->only_keys(
-        {"enabled", "range_sigma_m", "range_sigma_fraction", "dropout_probability", "seed"});
+    z->only_keys({"enabled", "range_sigma_m", "range_sigma_fraction", "dropout_probability",
+                  "grazing_dropout_deg", "spurious_probability", "spurious_min_range_m", "seed"});
     NoiseConfig& c = s.noise;
     c.enabled = z->boolean_or("enabled", c.enabled);
     c.range_sigma_m = z->number_or("range_sigma_m", c.range_sigma_m, 0.0, 100.0);
     c.range_sigma_fraction = z->number_or("range_sigma_fraction", c.range_sigma_fraction, 0.0, 1.0);
     c.dropout_probability = z->number_or("dropout_probability", c.dropout_probability, 0.0, 1.0);
+    c.grazing_dropout_rad =
+        kDeg * z->number_or("grazing_dropout_deg", c.grazing_dropout_rad / kDeg, 0.0, 90.0);
+    c.spurious_probability = z->number_or("spurious_probability", c.spurious_probability, 0.0, 1.0);
+    c.spurious_min_range_m =
+        z->number_or("spurious_min_range_m", c.spurious_min_range_m, 0.0, 1000.0);
     c.seed =
         static_cast<uint64_t>(z->integer_or("seed", static_cast<int64_t>(c.seed), 0, INT64_MAX));
   }

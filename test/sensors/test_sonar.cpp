@@ -415,6 +415,8 @@ TEST(SonarConfigFile, RepoFileMatchesThesisAndRefusesBadValues) {
   refuses("fls: {configuration: diagonal}\n", "configuration");
   refuses("max_rnge_m: 50\n", "max_rnge_m");
   refuses("noise: {dropout_probability: .nan}\n", "dropout_probability");
+  refuses("noise: {grazing_dropout_deg: 95}\n", "grazing_dropout_deg");
+  refuses("noise: {spurious_probability: -0.1}\n", "spurious_probability");
   refuses("image: {png_compression: 4}\n", "png_compression");
 }
 
@@ -518,4 +520,60 @@ TEST(FlsImage, ReusedFrameMatchesAFreshOne) {
   const cv::Mat decoded = cv::imdecode(fresh.png, cv::IMREAD_COLOR);
   ASSERT_FALSE(decoded.empty());
   EXPECT_EQ(cv::norm(decoded, fresh.bgr, cv::NORM_INF), 0.0);
+}
+
+TEST(SonarNoise, GrazingEchoesAreLostAndGhostsAppearWhenAsked) {
+  const World w = World::flat(100.0);
+  SonarConfig c = SonarConfig::thesis_default();
+  Pose p;
+  p.depth_m = 90.0;  // 10 m over flat ground: the lower FLS beams meet it at a slant
+  const SonarReadings clean = SonarModel(c).measure(w, p, 7);
+  ASSERT_EQ(clean.fls[0].kind, ReturnKind::kBottom);
+  EXPECT_NEAR(clean.fls[0].incidence_rad, (90.0 - 22.0) * kDeg, 1.5 * kDeg);  // beam -22 deg
+  EXPECT_NEAR(clean.vertical_altimeter.incidence_rad, 0.0, 1e-9);
+  c.noise.enabled = true;
+  c.noise.range_sigma_m = 0.0;
+  c.noise.range_sigma_fraction = 0.0;
+  c.noise.grazing_dropout_rad = 70.0 * kDeg;
+  const SonarReadings g = SonarModel(c).measure(w, p, 7);
+  EXPECT_EQ(g.vertical_altimeter.kind, ReturnKind::kBottom);  // normal incidence: kept
+  int lost = 0;
+  for (int b = 0; b < kFlsBeams; ++b) {
+    if (clean.fls[b].kind != ReturnKind::kBottom) continue;
+    const bool grazing = clean.fls[b].incidence_rad > 70.0 * kDeg;
+    EXPECT_EQ(g.fls[b].kind, grazing ? ReturnKind::kInvalid : ReturnKind::kBottom) << b;
+    lost += grazing;
+  }
+  EXPECT_GT(lost, 3);
+  EXPECT_EQ(g.noise_dropouts, lost + (g.forward_altimeter.kind == ReturnKind::kInvalid) +
+                                  (g.sss_port.kind == ReturnKind::kInvalid) +
+                                  (g.sss_starboard.kind == ReturnKind::kInvalid));
+  // Ghosts on every return: each is an echo nearer than the truth (or where there was none).
+  c.noise.grazing_dropout_rad = 0.0;
+  c.noise.spurious_probability = 1.0;
+  c.noise.spurious_min_range_m = 2.0;
+  const SonarReadings s = SonarModel(c).measure(w, p, 9);
+  int ghosts = 0;
+  for (int b = 0; b < kFlsBeams; ++b) {
+    if (s.fls[b].kind == ReturnKind::kEcho) {
+      ++ghosts;
+      EXPECT_GE(s.fls[b].range_m, 2.0);
+      EXPECT_LT(s.fls[b].range_m, clean.fls[b].range_m + 1e-9) << b;
+    } else {
+      EXPECT_EQ(s.fls[b].kind, clean.fls[b].kind) << b;  // the truth was nearer
+    }
+  }
+  EXPECT_GT(ghosts, 20);
+  EXPECT_EQ(s.truth.fls[44].kind, clean.fls[44].kind);  // the truth is untouched
+  auvsil::sonar_truth_t truth{};
+  to_truth_message(s, truth);
+  EXPECT_EQ(truth.spurious_echoes, s.spurious_echoes);
+  EXPECT_GE(s.spurious_echoes, ghosts);
+  // Off, the draws of the other faults are as before: the same noise with and without the keys.
+  c.noise.spurious_probability = 0.0;
+  c.noise.range_sigma_m = 0.1;
+  SonarConfig d = c;
+  d.noise.spurious_min_range_m = 5.0;  // unused while ghosts are off
+  EXPECT_DOUBLE_EQ(SonarModel(c).measure(w, p, 3).fls[5].range_m,
+                   SonarModel(d).measure(w, p, 3).fls[5].range_m);
 }

@@ -65,6 +65,11 @@ struct NoiseConfig {
   double range_sigma_m = 0.05;          // [m] constant part of the range noise standard deviation
   double range_sigma_fraction = 0.002;  // [-] part proportional to range
   double dropout_probability = 0.0;     // [-] per return, gives ReturnKind::kInvalid
+  // Echoes met at more than this from the surface normal are lost (too little backscatter
+  // comes back at grazing incidence); 0 = off.
+  double grazing_dropout_rad = 0.0;
+  double spurious_probability = 0.0;  // [-] per return: a spurious echo (ghost) instead
+  double spurious_min_range_m = 1.0;  // [m] ghosts lie uniformly in [this, max range]
   uint64_t seed = 1;
 };
 
@@ -90,6 +95,7 @@ struct Pose {
 struct Return {
   double range_m = 0.0;  // max_range_m when kind is kNone or kInvalid
   ReturnKind kind = ReturnKind::kNone;
+  double incidence_rad = 0.0;  // line of sight to the surface normal at the echo [rad]
 };
 
 struct SonarReturns {
@@ -107,7 +113,8 @@ struct SonarReadings {
   // (positive starboard), index 0 port-most; in the body frame [rad].
   std::array<double, kFlsBeams> fls_beam_angle_rad{};
   SonarReturns truth;       // noise-free geometry with what each sonar hit (SONAR_TRUTH)
-  int noise_dropouts = 0;   // returns lost to the noise model this frame
+  int noise_dropouts = 0;   // returns lost to the noise model this frame (random, grazing)
+  int spurious_echoes = 0;  // returns the noise model replaced by a ghost this frame
   int faulted_returns = 0;  // returns changed by injected faults this frame
 };
 
