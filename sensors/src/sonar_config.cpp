@@ -138,4 +138,24 @@ SonarFileConfig load_sonar_config(const std::string& path) {
   return cfg;
 }
 
+void apply_sensor_profile(const std::string& profile, NoiseConfig& n) {
+  auto set = [&n](double sigma_m, double fraction, double dropout) {
+    n.enabled = true;
+    n.range_sigma_m = sigma_m;
+    n.range_sigma_fraction = fraction;
+    n.dropout_probability = dropout;
+  };
+  if (profile == "config") return;
+  if (profile == "ideal") {
+    n.enabled = false;
+  } else if (profile == "mild") {
+    set(0.05, 0.002, 0.01);
+  } else if (profile == "fls") {
+    set(0.1, 0.005, 0.05);
+  } else {
+    throw runtime::ConfigError("sensor_profile '" + profile +
+                               "' is unknown: config, ideal, mild or fls");
+  }
+}
+
 }  // namespace auvsil::sensors

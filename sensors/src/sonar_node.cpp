@@ -22,6 +22,7 @@ SonarFileConfig load_for_scenario(const std::string& config_dir, const config::S
   // The run's seed varies the noise and speckle draws unless the scenario pins them.
   cfg.sonar.noise.seed = cfg.sonar.noise.seed * 1000003ULL + scenario.seed;
   cfg.image.seed = cfg.image.seed * 1000003ULL + scenario.seed;
+  apply_sensor_profile(scenario.sensor_profile, cfg.sonar.noise);
   if (auto block = scenario.block("sonar")) apply_sonar_yaml(*block, cfg);
   return cfg;
 }

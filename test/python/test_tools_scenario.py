@@ -45,6 +45,8 @@ def test_load_resolves_paths_and_converts_degrees(tmp_path):
     assert s.current_north_mps == 0.2 and s.current_east_mps == 0
     assert s.max_time_s == 600 and s.autopilot == "lq_torque_alloc"
     assert s.waypoints[0].altitude_m == 20
+    assert s.sensor_profile == "config"
+    assert load_scenario(_scenario(tmp_path, sensor_profile="fls")).sensor_profile == "fls"
 
 
 @pytest.mark.parametrize("over, words", [
@@ -55,6 +57,7 @@ def test_load_resolves_paths_and_converts_degrees(tmp_path):
     ({"cas": {"critical_distance": 5}}, ["cas.critical_distance", "unknown key"]),
     ({"cas": {"enabled": "yes"}}, ["cas.enabled", "true or false"]),
     ({"autopilot": "pid"}, ["autopilot", "lq_rudder"]),
+    ({"sensor_profile": "perfect"}, ["sensor_profile", "ideal"]),
     ({"speed": 3}, ["speed", "unknown key"]),
     ({"terrain": {"bottom": "nothere.asc"}}, ["terrain.bottom", "does not exist"]),
     ({"seed": -1}, ["seed"]),

@@ -577,3 +577,21 @@ TEST(SonarNoise, GrazingEchoesAreLostAndGhostsAppearWhenAsked) {
   EXPECT_DOUBLE_EQ(SonarModel(c).measure(w, p, 3).fls[5].range_m,
                    SonarModel(d).measure(w, p, 3).fls[5].range_m);
 }
+
+TEST(SonarProfile, PresetsSetTheNoiseModelAndKeepTheSeed) {
+  NoiseConfig n;
+  n.seed = 77;
+  apply_sensor_profile("config", n);
+  EXPECT_FALSE(n.enabled);
+  apply_sensor_profile("fls", n);
+  EXPECT_TRUE(n.enabled);
+  EXPECT_DOUBLE_EQ(n.range_sigma_m, 0.1);
+  EXPECT_DOUBLE_EQ(n.range_sigma_fraction, 0.005);
+  EXPECT_DOUBLE_EQ(n.dropout_probability, 0.05);
+  EXPECT_EQ(n.seed, 77u);
+  apply_sensor_profile("mild", n);
+  EXPECT_DOUBLE_EQ(n.dropout_probability, 0.01);
+  apply_sensor_profile("ideal", n);
+  EXPECT_FALSE(n.enabled);
+  EXPECT_THROW(apply_sensor_profile("perfect", n), auvsil::runtime::ConfigError);
+}

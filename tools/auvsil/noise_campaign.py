@@ -5,7 +5,8 @@ counted strictly (completed, no contact, never inside the critical distance).
                                     [--scenarios a,b] [--workers 2] [--out DIR]
                                     [--table FILE]
 
-Levels (the scenario's ``sonar.noise`` block, applied to every sonar):
+Levels (the scenario's ``sensor_profile``, applied to every sonar;
+sensors/src/sonar_config.cpp defines them):
   fls   range sigma 0.1 m + 0.5 % of range, 5 % dropouts (FLS-class, issue 11's stress level)
   mild  range sigma 0.05 m + 0.2 % of range, 1 % dropouts
 
@@ -53,7 +54,7 @@ def campaign(level="fls", seeds=10, first_seed=1, scenarios=THESIS, workers=2, o
         spec = {"name": f"noise_{level}_{name}",
                 "scenario": str(REPO / "config" / "scenarios" / f"{name}.yaml"),
                 "runs": seeds, "seed": first_seed, "workers": workers, "runner": "host",
-                "vary": {"seed": "run_seed", "sonar.noise": {"value": LEVELS[level]}}}
+                "vary": {"seed": "run_seed", "sensor_profile": {"value": level}}}
         path = out / f"{name}.yaml"
         path.write_text(yaml.safe_dump(spec, sort_keys=False))
         run_sweep(path, out=out / name, workers=workers, progress=False)

@@ -27,9 +27,10 @@ class ScenarioError(ValueError):
 
 _TOP_KEYS = {"name", "description", "terrain", "start", "waypoints", "cas", "current",
              "max_time_s", "seed", "autopilot", "autopilot_priority", "reference_steps",
-             "plant", "sonar", "gnc", "nav", "faults"}
+             "sensor_profile", "plant", "sonar", "gnc", "nav", "faults"}
 AUTOPILOTS = ("lq_rudder", "lq_torque_alloc", "lq_integral_roll", "feedback_linearization")
 PRIORITIES = ("roll", "pitch_yaw")
+SENSOR_PROFILES = ("config", "ideal", "mild", "fls")  # sensors/src/sonar_config.cpp
 
 
 @dataclass
@@ -79,6 +80,7 @@ class Scenario:
     seed: int = 1
     autopilot: str = "lq_torque_alloc"
     autopilot_priority: str = "roll"
+    sensor_profile: str = "config"
     reference_steps: list[dict] = field(default_factory=list)
     raw: dict = field(default_factory=dict)
 
@@ -251,6 +253,7 @@ def parse_scenario(data: dict, file: Path) -> Scenario:
         seed=top.integer("seed", 0, 1 << 53, 1),
         autopilot=top.choice("autopilot", "lq_torque_alloc", AUTOPILOTS),
         autopilot_priority=top.choice("autopilot_priority", "roll", PRIORITIES),
+        sensor_profile=top.choice("sensor_profile", "config", SENSOR_PROFILES),
         reference_steps=steps, raw=copy.deepcopy(data))
 
 

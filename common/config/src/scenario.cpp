@@ -35,7 +35,7 @@ Scenario load_scenario(const std::string& path) {
   if (!top.is_map()) throw ConfigError(path + ": a scenario must be a YAML map");
   top.only_keys({"name", "description", "terrain", "start", "waypoints", "cas", "current",
                  "max_time_s", "seed", "autopilot", "autopilot_priority", "reference_steps",
-                 "plant", "sonar", "gnc", "nav", "faults"});
+                 "sensor_profile", "plant", "sonar", "gnc", "nav", "faults"});
   Scenario s;
   s.file = fs::absolute(path).lexically_normal().string();
   s.dir = fs::path(s.file).parent_path().string();
@@ -90,6 +90,7 @@ Scenario load_scenario(const std::string& path) {
       top.choice_or("autopilot", "lq_torque_alloc",
                     {"lq_rudder", "lq_torque_alloc", "lq_integral_roll", "feedback_linearization"});
   s.autopilot_priority = top.choice_or("autopilot_priority", "roll", {"roll", "pitch_yaw"});
+  s.sensor_profile = top.choice_or("sensor_profile", "config", {"config", "ideal", "mild", "fls"});
   if (top.has("reference_steps")) {
     for (const Node& st : top.sequence("reference_steps")) {
       st.only_keys({"t_s", "yaw_deg", "pitch_deg", "roll_deg"});

@@ -70,6 +70,9 @@ struct Scenario {
   std::string autopilot =
       "lq_torque_alloc";  // lq_rudder | lq_torque_alloc | lq_integral_roll | feedback_linearization
   std::string autopilot_priority = "roll";  // roll | pitch_yaw
+  // Sonar noise preset (sensors/sonar_config.hpp): config (sensors/sonar.yaml as it is) |
+  // ideal (the thesis's noise-free sonar) | mild | fls (FLS-class); the `sonar` block wins.
+  std::string sensor_profile = "config";
   std::vector<ReferenceStep> reference_steps;
   // Optional per-process override blocks ("plant", "sonar", "gnc"); absent = empty.
   std::optional<Node> block(const std::string& process) const;
