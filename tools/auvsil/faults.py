@@ -703,13 +703,7 @@ class _Op:
 def _seconds(text: str, what: str, op: str, allow_empty: bool = False) -> int | None:
     if allow_empty and text.strip() == "":
         return None
-    try:
-        v = float(text)
-    except ValueError:
-        raise MutateError(f"{op}: {what} {text!r} is not a number") from None
-    if not math.isfinite(v):
-        raise MutateError(f"{op}: {what} {text!r} must be finite")
-    return _us(v)
+    return _us(_value(text, what, op))
 
 
 def _value(text: str, what: str, op: str) -> float:
