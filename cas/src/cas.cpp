@@ -209,13 +209,12 @@ CasOutput CollisionAvoidance::step(int64_t now_us, const VehicleState& state_in,
     enter(Mode::kSafeHold, t, why);
   }
   if (mode_ == Mode::kSafeHold) {
-    const bool recovered = !nav_bad && !guidance_bad && !sonar_lost && usable_since_s_ >= 0.0 &&
-                           t - usable_since_s_ >= p_.sonar_recover_dwell_s &&
-                           health_.clear_for_s(t) >= p_.sonar_recover_dwell_s;
+    // Back to transit once every input is good and the sonar has been usable for the dwell;
+    // after a navigation or guidance loss the watchdogs must also have been clear as long.
     const bool sonar_only = reaction_ == Reaction::kSonarLost;
-    if (recovered ||
-        (sonar_only && !sonar_lost && usable_since_s_ >= 0.0 &&
-         t - usable_since_s_ >= p_.sonar_recover_dwell_s && !nav_bad && !guidance_bad)) {
+    const bool inputs_good = !nav_bad && !guidance_bad && !sonar_lost && usable_since_s_ >= 0.0 &&
+                             t - usable_since_s_ >= p_.sonar_recover_dwell_s;
+    if (inputs_good && (sonar_only || health_.clear_for_s(t) >= p_.sonar_recover_dwell_s)) {
       enter(Mode::kTransit, t, sonar_only ? "sonar recovered" : "inputs recovered");
       reaction_ = Reaction::kNone;
     } else {

@@ -4,9 +4,6 @@
 
 namespace auvsil::cas {
 
-bool is_finite(const VehicleState& s);
-bool is_finite(const GuidanceInput& g);
-
 std::string input_fault_names(unsigned f) {
   std::string s;
   const std::pair<unsigned, const char*> names[] = {{kStateLost, "state_lost"},

@@ -169,6 +169,7 @@ TEST(ChannelFaults, CorruptSetsEveryFloatToNaNInAFraction) {
   sched.add(f);
   Input<auvsil::vehicle_state_t> in;
   in.spec.channel = "STATE_EST";
+  in.set_receiver("cas");  // as the node's driver does
   in.channel_faults = &sched;
   auvsil::vehicle_state_t m{};
   m.utime = 20000;

@@ -52,10 +52,7 @@ NodeDriver::NodeDriver(NodeBase& node, lcm::LCM& bus, lcm::LCM& control, DriverO
     subs_.push_back(lcm_.subscribe(kSilentChannel, &NodeDriver::on_silent, this));
     subs_.back()->setQueueCapacity(1 << 20);
   }
-  for (auto& in : node_.inputs_) {
-    in->receiver = node_.name();
-    in->tick_period_us = 20000;
-  }
+  for (auto& in : node_.inputs_) in->set_receiver(node_.name());
   for (auto& out : node_.outputs_) out->lcm = &lcm_;
   last_clock_ = WallClock::now();
 }
@@ -69,6 +66,7 @@ void NodeDriver::on_silent(const lcm::ReceiveBuffer*, const std::string&, const 
 void NodeDriver::take_faults(int64_t t_us) {
   Input<fault_t>& in = *node_.fault_input_;
   in.advance_to(t_us, -1);
+  bool runtime_added = false;
   for (const fault_t& m : in.fresh()) {
     const faults::Fault f = fault_from_message(m);
     const faults::Owner owner = faults::owner_of(f.target);
@@ -93,13 +91,18 @@ void NodeDriver::take_faults(int64_t t_us) {
                  node_.name().c_str(), f.target.c_str(), faults::kind_name(f.kind), f.value,
                  f.value2, 1e-6 * static_cast<double>(f.start_us), f.duration_s);
     (owner == faults::Owner::kRuntime ? node_.runtime_faults_ : node_.own_faults_).add(f);
+    runtime_added = runtime_added || owner == faults::Owner::kRuntime;
   }
   in.clear_fresh();  // taken: a step still waiting for inputs must not take them twice
   const faults::Schedule& rt = node_.runtime_faults_;
-  for (auto& slot : node_.inputs_)
-    if (slot.get() != node_.fault_input_) slot->channel_faults = rt.empty() ? nullptr : &rt;
+  if (runtime_added) {  // the inputs see channel faults from now on
+    silent_target_ = "node:" + node_.name();
+    for (auto& slot : node_.inputs_)
+      if (slot.get() != node_.fault_input_) slot->channel_faults = &rt;
+  }
+  if (rt.empty()) return;
   bool silent = false;
-  for (const faults::Fault* f : rt.active("node:" + node_.name(), t_us))
+  for (const faults::Fault* f : rt.active(silent_target_, t_us))
     silent = silent || f->kind == faults::Kind::kSilent;
   for (auto& out : node_.outputs_) out->muted = silent;
 }

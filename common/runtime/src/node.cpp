@@ -22,9 +22,8 @@ NodeBase::NodeBase(std::string name, double rate_hz, std::string description, bo
 namespace detail {
 ChannelAction InputSlot::action_for(int64_t stamp_us) {
   ChannelAction a;
-  const std::string all = "channel:" + spec.channel, mine = all + "@" + receiver;
   for (const faults::Fault& f : channel_faults->all()) {
-    if (!f.active_at(stamp_us) || (f.target != all && f.target != mine)) continue;
+    if (!f.active_at(stamp_us) || (f.target != target_all && f.target != target_mine)) continue;
     // The same draw in every receiver of the channel (and every run): keyed by stamp.
     const double u =
         faults::uniform01(f.seed, faults::hash_string(f.target), static_cast<uint64_t>(stamp_us));

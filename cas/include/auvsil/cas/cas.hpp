@@ -66,9 +66,6 @@ struct CasOutput {
   CasStatus status;
 };
 
-bool is_finite(const VehicleState& s);
-bool is_finite(const GuidanceInput& g);
-
 class CollisionAvoidance {
  public:
   explicit CollisionAvoidance(CasParams params);

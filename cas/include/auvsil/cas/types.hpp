@@ -106,4 +106,8 @@ struct CasStatus {
   int32_t rejected_inputs = 0;
 };
 
+// Every field the CAS uses is finite (cas.cpp).
+bool is_finite(const VehicleState& s);
+bool is_finite(const GuidanceInput& g);
+
 }  // namespace auvsil::cas

@@ -112,6 +112,7 @@ class NodeDriver {
   WallClock::time_point last_clock_{};
   WallClock::time_point last_join_{};
   int64_t steps_ = 0;
+  std::string silent_target_;  // "node:<name>", set once the node holds a runtime fault
 };
 
 struct MasterOptions {

@@ -95,9 +95,14 @@ class InputSlot {
   int64_t stamp_arrived_us = -1;  // latest stamp received (or withheld), in view or not
   uint64_t received = 0;
   uint64_t decode_errors = 0;
-  // Channel faults: the runtime's schedule, and this receiver's name ("channel:NAME@node").
+  // The fault targets that reach this input: "channel:NAME" and "channel:NAME@receiver".
+  void set_receiver(const std::string& node) {
+    target_all = "channel:" + spec.channel;
+    target_mine = target_all + "@" + node;
+  }
+  // Channel faults: the runtime's schedule (nullptr while it holds none).
   const faults::Schedule* channel_faults = nullptr;
-  std::string receiver;
+  std::string target_all, target_mine;
   int64_t tick_period_us = 20000;
   uint64_t dropped = 0, delayed = 0, frozen = 0, corrupted = 0;
 };
