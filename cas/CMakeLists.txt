@@ -2,6 +2,7 @@
 add_library(auvsil_cas_lib STATIC
   src/params.cpp
   src/sonar.cpp
+  src/echo_filter.cpp
   src/health.cpp
   src/ice_detection.cpp
   src/reflexive.cpp

@@ -35,6 +35,8 @@ bool is_finite(const GuidanceInput& g) {
 
 CollisionAvoidance::CollisionAvoidance(CasParams params)
     : p_(std::move(params)),
+      echo_filter_({p_.echo_confirm_window, p_.echo_confirm_hits, p_.echo_confirm_tolerance_m,
+                    p_.echo_confirm_tolerance_fraction, p_.echo_hold_frames}),
       ice_(p_.ice_max_overhang_rad, p_.ice_max_roll_rad,
            {p_.ice_run_beams, p_.ice_confirm_scans, p_.ice_confirm_tolerance_m,
             p_.ice_provisional_max_roll_rad}) {
@@ -51,6 +53,13 @@ void CollisionAvoidance::enter(Mode m, double t_s, std::string reason) {
   depth_exit_since_s_ = -1.0;
 }
 
+SonarMeasurements CollisionAvoidance::averaged_sides(const SonarMeasurements& m) const {
+  SonarMeasurements out = m;
+  if (out.sss_port.valid && sss_mean_m_[0] >= 0.0) out.sss_port.range_m = sss_mean_m_[0];
+  if (out.sss_starboard.valid && sss_mean_m_[1] >= 0.0) out.sss_starboard.range_m = sss_mean_m_[1];
+  return out;
+}
+
 double CollisionAvoidance::speed(const VehicleState& s) const {
   return s.u_mps >= p_.min_speed_mps ? s.u_mps : p_.nominal_speed_mps;
 }
@@ -58,7 +67,7 @@ double CollisionAvoidance::speed(const VehicleState& s) const {
 void CollisionAvoidance::start_reflexive(const VehicleState& s, const GuidanceInput& g,
                                          const SonarMeasurements& m, Trigger trig, double t_s,
                                          const std::string& why) {
-  const Side side = choose_side(m, p_.edge_side_equal_tolerance_m);
+  const Side side = choose_side(averaged_sides(m), p_.edge_side_equal_tolerance_m);
   if (edge_.active()) edge_.stop();
   reflexive_.start(s, yaw_unwrapped_, g, side, trig, last_min_depth_, t_s, p_);
   ++reflexive_count_;
@@ -69,7 +78,7 @@ void CollisionAvoidance::start_reflexive(const VehicleState& s, const GuidanceIn
 void CollisionAvoidance::start_edge(const VehicleState& s, const GuidanceInput& g,
                                     const SonarMeasurements& m, double t_s,
                                     const std::string& why) {
-  const Side side = choose_side(m, p_.edge_side_equal_tolerance_m);
+  const Side side = choose_side(averaged_sides(m), p_.edge_side_equal_tolerance_m);
   reflexive_.cancel();
   edge_.start(side, g, t_s, p_, speed(s));
   unreachable_.start(g, s);
@@ -146,7 +155,17 @@ CasOutput CollisionAvoidance::step(int64_t now_us, const VehicleState& state_in,
 
   // ---- sonar, ice, depth limit --------------------------------------------------------
   const VehicleState& geo = sonar_pose && is_finite(*sonar_pose) ? *sonar_pose : s;
-  const SonarMeasurements m = preprocess_sonar(frame, geo, now_us, p_);
+  const std::optional<SonarFrame> confirmed =
+      frame ? std::optional<SonarFrame>(echo_filter_.filter(*frame)) : std::nullopt;
+  const SonarMeasurements m = preprocess_sonar(confirmed, geo, now_us, p_);
+  if (m.fresh && frame->utime_us != sss_frame_us_) {  // side-scan averages, once per frame
+    sss_frame_us_ = frame->utime_us;
+    const double a = std::min(1.0, 0.1 / std::max(p_.side_scan_average_s, 1e-9));
+    for (auto [r, mean] :
+         {std::pair{&m.sss_port, &sss_mean_m_[0]}, std::pair{&m.sss_starboard, &sss_mean_m_[1]}}) {
+      if (r->valid) *mean = *mean < 0.0 ? r->range_m : *mean + a * (r->range_m - *mean);
+    }
+  }
   if (m.usable) {
     ice_.update(m);
     last_usable_s_ = t;
@@ -246,6 +265,16 @@ CasOutput CollisionAvoidance::step(int64_t now_us, const VehicleState& state_in,
   // ---- mode logic (table 10.5) --------------------------------------------------------
   TriggerResult trig;
   if (m.fresh && mode_ != Mode::kSafeHold) trig = evaluate_triggers(m, s, ice, p_);
+  // Cases 1-2 fire once they have held over trigger_confirm_frames consecutive frames.
+  const bool predictive =
+      trig.trigger == Trigger::kPitchRate || trig.trigger == Trigger::kPitchLimit;
+  if (!predictive) {
+    trigger_streak_ = 0;
+  } else if (frame->utime_us != trigger_frame_us_) {
+    ++trigger_streak_;
+  }
+  trigger_frame_us_ = predictive ? frame->utime_us : -1;
+  if (predictive && trigger_streak_ < p_.trigger_confirm_frames) trig = TriggerResult{};
   const bool room = s.depth_m - climb_limit >= p_.min_climb_room_m;
   const bool obstacle_ahead =
       nearest_obstacle_ahead_m(m, s, ice, g.altitude_ref_m, p_.edge_ahead_margin_m, false,
@@ -301,7 +330,10 @@ CasOutput CollisionAvoidance::step(int64_t now_us, const VehicleState& state_in,
       if (trig.trigger != Trigger::kNone && reflexive_.may_retrigger(t, p_)) {
         if (room) {
           start_reflexive(s, g, m, trig.trigger, t, trig_reason("reflexive re-triggered: "));
-        } else if (along_leg) {
+        } else if (along_leg || trig.trigger == Trigger::kCriticalBreach) {
+          // No room to climb: round the obstacle. Heading along the leg, or at once when
+          // something is already inside the critical distance (turning back at the depth
+          // limit towards terrain the backtrack ran up to).
           start_edge(s, g, m, t, trig_reason("edge follow (no room to climb): "));
         }
       } else if (obstacle_since_s_ >= 0 && t - obstacle_since_s_ >= p_.edge_trigger_dwell_s) {
@@ -348,11 +380,13 @@ CasOutput CollisionAvoidance::step(int64_t now_us, const VehicleState& state_in,
       finish(los_yaw(), true);
       break;
     case Mode::kReflexive: {
-      const bool terrain_ahead =
-          nearest_obstacle_ahead_m(m, s, ice, 1e9, 0.0, false,
-                                   ice_.detected() ? ice_.ice_depth_m() + 0.5 : -1e300) > 0.0;
-      const ReflexiveCommand c =
-          reflexive_.step(s, yaw_unwrapped_, g, climb_limit, t, p_, terrain_ahead);
+      const double ice_top = ice_.detected() ? ice_.ice_depth_m() + 0.5 : -1e300;
+      ReflexiveSensing seen;
+      seen.terrain_ahead = nearest_obstacle_ahead_m(m, s, ice, 1e9, 0.0, false, ice_top) > 0.0;
+      seen.obstacle_ahead_m =
+          nearest_obstacle_ahead_m(m, s, ice, g.altitude_ref_m, 0.0, false, ice_top);
+      seen.roomier = roomier_side(averaged_sides(m), p_.turn_back_side_margin_m);
+      const ReflexiveCommand c = reflexive_.step(s, yaw_unwrapped_, g, climb_limit, t, p_, seen);
       ref.vertical = c.vertical;
       ref.pitch_ref_rad = c.pitch_ref_rad;
       ref.depth_ref_m = c.depth_ref_m;

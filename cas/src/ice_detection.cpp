@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "auvsil/cas/line_fit.hpp"
+
 namespace auvsil::cas {
 
 PairClass classify_pair(const FlsPoint& upper, const FlsPoint& lower, double max_overhang_rad) {
@@ -23,19 +25,13 @@ namespace {
 // The line through a run of fan points (total least squares: a wall is as well posed as a
 // level roof), classified as classify_pair does for two points (figure 10.3).
 PairClass classify_run(const FlsPoint* const* pts, int n, double max_overhang_rad) {
-  double sc = 0.0, zc = 0.0;
-  for (int i = 0; i < n; ++i) sc += pts[i]->forward_m, zc += pts[i]->ned_rel_m.z();
-  sc /= n, zc /= n;
-  double sss = 0.0, szz = 0.0, ssz = 0.0;
-  for (int i = 0; i < n; ++i) {
-    const double ds = pts[i]->forward_m - sc, dz = pts[i]->ned_rel_m.z() - zc;
-    sss += ds * ds, szz += dz * dz, ssz += ds * dz;
-  }
-  const double theta = 0.5 * std::atan2(2.0 * ssz, sss - szz);  // line direction from s
-  const double ds = std::cos(theta), dz = std::sin(theta);
+  std::array<double, kFlsBeams> s{}, z{};
+  for (int i = 0; i < n; ++i) s[i] = pts[i]->forward_m, z[i] = pts[i]->ned_rel_m.z();
+  const LineFit f = fit_line_tls(s.data(), z.data(), n);
+  const double ds = std::cos(f.angle_rad), dz = std::sin(f.angle_rad);
   if (std::abs(ds) < 1e-9) return PairClass::kBottom;  // vertical: never passes the vehicle
   const double gradient = std::atan2(std::abs(dz), std::abs(ds));
-  const double z_at_vehicle = zc - dz / ds * sc;
+  const double z_at_vehicle = f.cy - dz / ds * f.cx;
   return z_at_vehicle < 0.0 && gradient < max_overhang_rad ? PairClass::kIce : PairClass::kBottom;
 }
 

@@ -48,6 +48,9 @@ void CasParams::validate() const {
   check_deg("turn_rate_degps", turn_rate_radps, 1e-3, 2.0);
   check_deg("max_turn_lead_deg", max_turn_lead_rad, 0.01, pi * 0.9);
   check("max_extra_loops", max_extra_loops, 0, 20);
+  check("turn_back_side_margin_m", turn_back_side_margin_m, 0.0, 1e9);
+  check("backtrack_stop_m", backtrack_stop_m, 0.0, 1000.0);
+  check("side_scan_average_s", side_scan_average_s, 0.0, 60.0);
   check("rejoin_cross_track_m", rejoin_cross_track_m, 0.1, 1000.0);
   check_deg("rejoin_heading_tolerance_deg", rejoin_heading_tolerance_rad, 1e-3, pi);
   check_deg("rejoin_max_dive_deg", rejoin_max_dive_rad, 0.0, pitch_limit_rad);
@@ -56,9 +59,12 @@ void CasParams::validate() const {
   check("min_climb_room_m", min_climb_room_m, 0.0, 1000.0);
   check_deg("transit_max_dive_deg", transit_max_dive_rad, 0.0174, 1.5707963267948966);
   check("trigger_margin_m", trigger_margin_m, 0.0, 100.0);
+  check("breach_margin_m", breach_margin_m, 0.0, 100.0);
   check("gradient_extrapolation_m", gradient_extrapolation_m, 0.0, 500.0);
   check("face_gap_m", face_gap_m, 0.1, 100.0);
   check("gradient_min_baseline_m", gradient_min_baseline_m, 0.01, 50.0);
+  check("gradient_fit_length_m", gradient_fit_length_m, 0.0, 50.0);
+  check("trigger_confirm_frames", trigger_confirm_frames, 1, 10);
   check("depth_limit_enter_band_m", depth_limit_enter_band_m, 0.0, 100.0);
   check("depth_limit_exit_band_m", depth_limit_exit_band_m, depth_limit_enter_band_m, 200.0);
   check_deg("depth_limit_exit_pitch_deg", depth_limit_exit_pitch_rad, -pi / 2, 0.0);
@@ -85,6 +91,12 @@ void CasParams::validate() const {
   check("ice_confirm_scans", ice_confirm_scans, 1, 10);
   check("ice_confirm_tolerance_m", ice_confirm_tolerance_m, 0.0, 50.0);
   check_deg("ice_provisional_max_roll_deg", ice_provisional_max_roll_rad, 0.0, pi / 2);
+  check("echo_confirm_window", echo_confirm_window, 1, 10);
+  check("echo_confirm_hits", echo_confirm_hits, 1,
+        echo_confirm_window > 1 ? echo_confirm_window : 10);
+  check("echo_confirm_tolerance_m", echo_confirm_tolerance_m, 0.0, 50.0);
+  check("echo_confirm_tolerance_fraction", echo_confirm_tolerance_fraction, 0.0, 1.0);
+  check("echo_hold_frames", echo_hold_frames, 0, 10);
   check("sonar_max_age_s", sonar_max_age_s, 0.01, 60.0);
   check("sonar_min_valid_fls_fraction", sonar_min_valid_fls_fraction, 0.0, 1.0);
   check("sonar_loss_grace_s", sonar_loss_grace_s, 0.0, 60.0);

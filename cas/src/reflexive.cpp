@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <utility>
 #include <vector>
 
+#include "auvsil/cas/line_fit.hpp"
 #include "auvsil/math/rotation.hpp"
 
 namespace auvsil::cas {
@@ -21,6 +23,56 @@ PitchPoint to_pitch_frame(const FlsPoint& pt, double pitch_rad) {
   const double s = pt.forward_m, h = -pt.ned_rel_m.z();
   const double c = std::cos(pitch_rad), sn = std::sin(pitch_rad);
   return {s * c + h * sn, -s * sn + h * c};
+}
+
+// The bottom face above FLS echo i (at L in the pitch frame), for case 1's gradient: the
+// line through L and its partner, the nearest echo above at least gradient_min_baseline_m
+// away (the thesis's pair; noise of adjacent beams would make the gradient meaningless),
+// or with gradient_fit_length_m set, the total-least-squares line through the contiguous
+// echoes above L up to that far (no gap wider than face_gap_m), which averages the range
+// noise. Echoes only, no ice, beams rising.
+struct FaceLine {
+  PitchPoint anchor;    // L, or its projection on the fitted line
+  double gradient_rad;  // relative gradient, from the pitch line, towards the top
+  PitchPoint top;       // the upper partner, or the last point of the fit
+  int top_beam;
+};
+std::optional<FaceLine> face_above(const SonarMeasurements& m,
+                                   const std::array<bool, kFlsBeams>& ice, int i,
+                                   const PitchPoint& L, double pitch_rad, const CasParams& p) {
+  const bool fit = p.gradient_fit_length_m > p.gradient_min_baseline_m;
+  std::array<double, kFlsBeams> xs{}, ys{};
+  int n = 0;
+  xs[n] = L.x, ys[n++] = L.y;
+  PitchPoint prev = L, top = L;
+  int top_beam = -1;
+  for (int j = i + 1; j < kFlsBeams; ++j) {
+    const FlsPoint& up = m.fls[j];
+    if (!up.echo || ice[j] || up.elevation_rad <= m.fls[i].elevation_rad) break;
+    const PitchPoint P = to_pitch_frame(up, pitch_rad);
+    const double dist = std::hypot(P.x - L.x, P.y - L.y);
+    if (!fit) {
+      if (dist < p.gradient_min_baseline_m) continue;
+      top = P, top_beam = j;
+      break;
+    }
+    if (std::hypot(P.x - prev.x, P.y - prev.y) > p.face_gap_m) break;
+    if (dist > p.gradient_fit_length_m && top_beam >= 0) break;
+    xs[n] = P.x, ys[n++] = P.y, prev = P;
+    if (dist >= p.gradient_min_baseline_m) top = P, top_beam = j;
+    if (dist > p.gradient_fit_length_m) break;  // the partner alone lies beyond the fit
+  }
+  if (top_beam < 0) return std::nullopt;
+  FaceLine face{L, std::atan2(top.y - L.y, top.x - L.x), top, top_beam};
+  if (fit && n > 2) {
+    const LineFit f = fit_line_tls(xs.data(), ys.data(), n);
+    double dx = std::cos(f.angle_rad), dy = std::sin(f.angle_rad);
+    if (dx * (top.x - L.x) + dy * (top.y - L.y) < 0.0) dx = -dx, dy = -dy;  // towards the top
+    const double t = (L.x - f.cx) * dx + (L.y - f.cy) * dy;
+    face.anchor = {f.cx + t * dx, f.cy + t * dy};
+    face.gradient_rad = std::atan2(dy, dx);
+  }
+  return face;
 }
 
 double speed_of(const VehicleState& s, const CasParams& p) {
@@ -112,43 +164,38 @@ TriggerResult pitch_rate_trigger(const SonarMeasurements& m, const VehicleState&
     if (!lo.echo || ice[i]) continue;
     const PitchPoint L = to_pitch_frame(lo, s.pitch_rad);
     if (L.x <= 0.0) continue;
-    // Upper partner: the nearest beam above at least the baseline away (noise of adjacent
-    // beams would make the gradient meaningless), through echoes only.
-    for (int j = i + 1; j < kFlsBeams; ++j) {
-      const FlsPoint& up = m.fls[j];
-      if (!up.echo || ice[j] || up.elevation_rad <= lo.elevation_rad) break;
-      const PitchPoint U = to_pitch_frame(up, s.pitch_rad);
-      if (std::hypot(U.x - L.x, U.y - L.y) < p.gradient_min_baseline_m) continue;
-      double th = std::atan2(U.y - L.y, U.x - L.x);  // relative bottom gradient
-      if (th > 0.0) {
-        th = std::min(th, kPi / 2);
-        double d;
-        if (th <= authority) {
-          d = closest_distance(L.x, L.y, r, th);  // eqs. 10.2.1-10.2.2
-        } else {
-          // Steeper than the pitch limit allows: the circle never gets parallel. The path
-          // (arc to the pitch limit, then straight) against the face seen so far: up to the
-          // top of the contiguous echoes above, and beyond it by gradient_extrapolation_m
-          // when the face runs out of the top of the fan (its top is not in view).
-          int k = j;
-          PitchPoint top = U;
-          while (k + 1 < kFlsBeams && m.fls[k + 1].echo && !ice[k + 1]) {
-            const PitchPoint nx = to_pitch_frame(m.fls[k + 1], s.pitch_rad);
-            if (std::hypot(nx.x - top.x, nx.y - top.y) > p.face_gap_m) break;
-            top = nx;
-            ++k;
-          }
-          const bool open_top = k == kFlsBeams - 1;
-          const double y_end = std::max(top.y, U.y) + (open_top ? p.gradient_extrapolation_m : 0.0);
-          const double len = std::min(200.0, std::max(0.0, (y_end - L.y) / std::sin(th)));
-          d = pitch_limited_path_distance(L.x, L.y, th, len, r, authority);
+    const std::optional<FaceLine> face = face_above(m, ice, i, L, s.pitch_rad, p);
+    if (!face) continue;
+    const int j = face->top_beam;
+    const PitchPoint U = face->top;
+    double th = face->gradient_rad;  // relative bottom gradient
+    if (th > 0.0) {
+      th = std::min(th, kPi / 2);
+      double d;
+      if (th <= authority) {
+        d = closest_distance(face->anchor.x, face->anchor.y, r, th);  // eqs. 10.2.1-10.2.2
+      } else {
+        // Steeper than the pitch limit allows: the circle never gets parallel. The path
+        // (arc to the pitch limit, then straight) against the face seen so far: up to the
+        // top of the contiguous echoes above, and beyond it by gradient_extrapolation_m
+        // when the face runs out of the top of the fan (its top is not in view).
+        int k = j;
+        PitchPoint top = U;
+        while (k + 1 < kFlsBeams && m.fls[k + 1].echo && !ice[k + 1]) {
+          const PitchPoint nx = to_pitch_frame(m.fls[k + 1], s.pitch_rad);
+          if (std::hypot(nx.x - top.x, nx.y - top.y) > p.face_gap_m) break;
+          top = nx;
+          ++k;
         }
-        if (d < dmin) {
-          dmin = d;
-          best.beam = i;
-        }
+        const bool open_top = k == kFlsBeams - 1;
+        const double y_end = std::max(top.y, U.y) + (open_top ? p.gradient_extrapolation_m : 0.0);
+        const double len = std::min(200.0, std::max(0.0, (y_end - face->anchor.y) / std::sin(th)));
+        d = pitch_limited_path_distance(face->anchor.x, face->anchor.y, th, len, r, authority);
       }
-      break;
+      if (d < dmin) {
+        dmin = d;
+        best.beam = i;
+      }
     }
   }
   if (dmin < p.critical_distance_m + p.trigger_margin_m) {
@@ -198,7 +245,7 @@ TriggerResult breach_trigger(const SonarMeasurements& m, const CasParams& p) {
       res.beam = i;
     }
   }
-  if (dmin < p.critical_distance_m) {
+  if (dmin < p.critical_distance_m + p.breach_margin_m) {
     res.trigger = Trigger::kCriticalBreach;
     res.distance_m = dmin;
   } else {
@@ -212,6 +259,12 @@ TriggerResult evaluate_triggers(const SonarMeasurements& m, const VehicleState& 
   if (auto t = breach_trigger(m, p); t.trigger != Trigger::kNone) return t;
   if (auto t = pitch_limit_trigger(m, s, p); t.trigger != Trigger::kNone) return t;
   return pitch_rate_trigger(m, s, ice, p);
+}
+
+Side roomier_side(const SonarMeasurements& m, double margin_m) {
+  if (!m.sss_port.valid || !m.sss_starboard.valid) return Side::kNone;
+  const double d = m.sss_port.range_m - m.sss_starboard.range_m;
+  return d > margin_m ? Side::kPort : (d < -margin_m ? Side::kStarboard : Side::kNone);
 }
 
 Side choose_side(const SonarMeasurements& m, double tol) {
@@ -272,7 +325,7 @@ bool ReflexiveManoeuvre::may_retrigger(double t_s, const CasParams& p) const {
 
 ReflexiveCommand ReflexiveManoeuvre::step(const VehicleState& s, double yaw, const GuidanceInput& g,
                                           double min_depth, double t_s, const CasParams& p,
-                                          bool terrain_ahead) {
+                                          const ReflexiveSensing& seen) {
   ReflexiveCommand c;
   const double dt = std::clamp(t_s - last_t_s_, 0.0, 1.0);
   last_t_s_ = t_s;
@@ -301,13 +354,20 @@ ReflexiveCommand ReflexiveManoeuvre::step(const VehicleState& s, double yaw, con
       yaw_cmd_rad_ = turn_target_rad_;  // reversed leg heading
       const double back = -((s.north_m - start_north_m_) * std::cos(leg_bearing_rad_) +
                             (s.east_m - start_east_m_) * std::sin(leg_bearing_rad_));
-      if (back >= p.reflexive_backtrack_m) {
-        if (!climbed && loops_ < p.max_extra_loops) {
+      // Something ahead on the way back (terrain behind the vehicle when it triggered): the
+      // backtrack ends here, with room left for the turn back.
+      const bool blocked =
+          seen.obstacle_ahead_m >= 0.0 && seen.obstacle_ahead_m < p.backtrack_stop_m;
+      if (back >= p.reflexive_backtrack_m || blocked) {
+        if (!climbed && loops_ < p.max_extra_loops && !blocked) {
           // The pitch limit did not give the climb over the backtrack: one more loop (11.1).
           ++loops_;
           looping_ = true;
           turn_target_rad_ += sign_ * 2 * kPi;
         } else {
+          // Table 10.4 step 3, the same way round (a loop back towards the path) unless the
+          // side-scans find the other side roomier now, as step 1 chose its side.
+          if (seen.roomier != Side::kNone) sign_ = side_sign(seen.roomier);
           turn_target_rad_ =
               yaw_cmd_rad_ + turn_in_direction(yaw_cmd_rad_, leg_bearing_rad_, sign_);
           enter(ReflexivePhase::kTurnBack, t_s);
@@ -331,7 +391,7 @@ ReflexiveCommand ReflexiveManoeuvre::step(const VehicleState& s, double yaw, con
       const bool past = g.waypoint_index != leg_index_ || g.along_track_m >= trigger_along_m_;
       // Hand back only to a bottom follower that does not dive at the obstacle just avoided:
       // it asks for no more than rejoin_max_dive, or the FLS sees nothing ahead.
-      const bool benign = g.pitch_ref_rad >= -p.rejoin_max_dive_rad || !terrain_ahead;
+      const bool benign = g.pitch_ref_rad >= -p.rejoin_max_dive_rad || !seen.terrain_ahead;
       if ((on_line && past && benign) || t_s - phase_start_s_ > p.rejoin_timeout_s ||
           g.mission_complete) {
         done_ = true;

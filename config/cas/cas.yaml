@@ -23,6 +23,7 @@ min_speed_mps: 0.5
 
 # ---- reflexive avoidance (10.2) ---------------------------------------------------------
 trigger_margin_m: 5.0          # cases 1-2 fire at critical + this (the turn runs on ~ a turn radius)
+breach_margin_m: 1.0           # case 3 fires at critical + this (echo confirmation and turn start; 0 = thesis)
 transit_max_dive_deg: 20.0     # transit: clamp steeper bottom-follower dives (VERTICAL_PITCH); 60 = off
 max_pitch_tolerance_deg: 3.0   # "at maximum pitch" (case 2) within this of the limit
 reflexive_pitch_deg: 45.0      # climb pitch of the manoeuvre
@@ -31,6 +32,9 @@ climb_tolerance_m: 2.0
 turn_tolerance_deg: 10.0       # a 180 deg turn is done within this
 turn_rate_degps: 5.2           # ramp of the yaw reference in the turns
 max_turn_lead_deg: 45.0        # the ramp never leads the vehicle's heading by more
+turn_back_side_margin_m: 5.0   # step 3 turns the other way when the side-scans find it this much roomier
+side_scan_average_s: 1.0       # side-scan ranges averaged this long before a side is chosen (0 = latest)
+backtrack_stop_m: 40.0         # step 2 ends at an obstacle ahead this close (10 + 5 + a 21 m turn radius; 0 = off)
 max_extra_loops: 2             # extra 360 deg loops when the climb lags the backtrack (11.1)
 rejoin_cross_track_m: 5.0
 rejoin_heading_tolerance_deg: 20.0
@@ -39,6 +43,8 @@ rejoin_timeout_s: 120.0
 retrigger_holdoff_s: 5.0       # re-trigger in phases 3-4 only this long after they start
 min_climb_room_m: 3.0          # less room to the depth limit: edge follower, not reflexive
 gradient_min_baseline_m: 2.0   # FLS point pairs for the bottom gradient at least this apart
+gradient_fit_length_m: 6.0     # ... a line fitted through the echoes up to this far (0 = the pair)
+trigger_confirm_frames: 2      # cases 1-2 must hold in this many consecutive frames (1 = thesis)
 gradient_extrapolation_m: 30.0  # a face steeper than the pitch authority, top out of view, goes on this far
 face_gap_m: 5.0                # adjacent FLS echoes farther apart are different objects
 
@@ -85,6 +91,12 @@ ice_provisional_max_roll_deg: 45.0  # no ice held: scans rolled up to this set a
                                     # ice depth (a climbing turn must not climb blind into ice)
 
 # ---- sonar validation and safe hold ------------------------------------------------------
+# Ping-to-ping echo confirmation (cas/include/auvsil/cas/echo_filter.hpp); window 1 = off.
+echo_confirm_window: 3         # an echo counts when `hits` of the last `window` frames ...
+echo_confirm_hits: 2           # ... hold it (same sonar, FLS +-1 beam) within
+echo_confirm_tolerance_m: 1.0  # this + fraction x range
+echo_confirm_tolerance_fraction: 0.03
+echo_hold_frames: 1            # a dropout after a confirmed echo keeps that range this many frames
 sonar_max_age_s: 0.35
 sonar_min_valid_fls_fraction: 0.5
 sonar_loss_grace_s: 0.5

@@ -152,9 +152,13 @@ void apply_sensor_profile(const std::string& profile, NoiseConfig& n) {
     set(0.05, 0.002, 0.01);
   } else if (profile == "fls") {
     set(0.1, 0.005, 0.05);
+  } else if (profile == "realistic") {
+    set(0.05, 0.002, 0.01);
+    n.grazing_dropout_rad = 80.0 * kDeg;
+    n.spurious_probability = 0.002;
   } else {
     throw runtime::ConfigError("sensor_profile '" + profile +
-                               "' is unknown: config, ideal, mild or fls");
+                               "' is unknown: config, ideal, mild, fls or realistic");
   }
 }
 

@@ -1,7 +1,8 @@
 """Sonar-noise campaign: the thesis scenarios under seeded range noise and dropouts,
 counted strictly (completed, no contact, never inside the critical distance).
 
-    python -m auvsil.noise_campaign [--level fls|mild] [--seeds N] [--first-seed K]
+    python -m auvsil.noise_campaign [--level fls|mild|realistic|config] [--seeds N]
+                                    [--first-seed K]
                                     [--scenarios a,b] [--workers 2] [--out DIR]
                                     [--table FILE]
 
@@ -9,6 +10,9 @@ Levels (the scenario's ``sensor_profile``, applied to every sonar;
 sensors/src/sonar_config.cpp defines them):
   fls   range sigma 0.1 m + 0.5 % of range, 5 % dropouts (FLS-class, issue 11's stress level)
   mild  range sigma 0.05 m + 0.2 % of range, 1 % dropouts
+  realistic  mild, plus echoes lost beyond 80 deg incidence and 0.2 % ghost echoes (the
+        typical figures in config/sensors/sonar.yaml)
+  config  config/sensors/sonar.yaml as it is
 
 Each scenario runs N times, run i with the scenario seed
 ``auvsil.sweep.run_seed(K, i)`` (the seed draws the noise), through ``auvsil.sweep``
@@ -37,6 +41,9 @@ LEVELS = {
             "dropout_probability": 0.05},
     "mild": {"enabled": True, "range_sigma_m": 0.05, "range_sigma_fraction": 0.002,
              "dropout_probability": 0.01},
+    "realistic": {"enabled": True, "range_sigma_m": 0.05, "range_sigma_fraction": 0.002,
+                  "dropout_probability": 0.01, "grazing_dropout_deg": 80.0,
+                  "spurious_probability": 0.002},
 }
 
 
@@ -73,11 +80,25 @@ def campaign(level="fls", seeds=10, first_seed=1, scenarios=THESIS, workers=2, o
     return rows
 
 
+def level_noise(level) -> dict:
+    """The noise block of a level; `config` is config/sensors/sonar.yaml's (the default)."""
+    if level == "config":
+        return yaml.safe_load((REPO / "config" / "sensors" / "sonar.yaml").read_text())["noise"]
+    return LEVELS[level]
+
+
+def describe(n) -> str:
+    words = [f"range sigma {n['range_sigma_m']} m + {100 * n['range_sigma_fraction']:g} % of "
+             f"range", f"{100 * n['dropout_probability']:g} % dropouts"]
+    if n.get("grazing_dropout_deg"):
+        words.append(f"echoes lost beyond {n['grazing_dropout_deg']:g} deg incidence")
+    if n.get("spurious_probability"):
+        words.append(f"{100 * n['spurious_probability']:g} % ghost echoes")
+    return ", ".join(words)
+
+
 def table(rows, level) -> str:
-    n = LEVELS[level]
-    lines = [f"Sonar noise `{level}`: range sigma {n['range_sigma_m']} m + "
-             f"{100 * n['range_sigma_fraction']:g} % of range, "
-             f"{100 * n['dropout_probability']:g} % dropouts.", "",
+    lines = [f"Sonar noise `{level}`: {describe(level_noise(level))}.", "",
              "| scenario | runs | strict success | completed | contact | inside critical | "
              "least clearance [m] | seeds that failed |", "|---|---|---|---|---|---|---|---|"]
     for r in rows:
@@ -96,7 +117,7 @@ def table(rows, level) -> str:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m auvsil.noise_campaign", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--level", choices=sorted(LEVELS), default="fls")
+    ap.add_argument("--level", choices=sorted([*LEVELS, "config"]), default="fls")
     ap.add_argument("--seeds", type=int, default=10)
     ap.add_argument("--first-seed", type=int, default=1)
     ap.add_argument("--scenarios", default=",".join(THESIS))

@@ -30,7 +30,7 @@ _TOP_KEYS = {"name", "description", "terrain", "start", "waypoints", "cas", "cur
              "sensor_profile", "plant", "sonar", "gnc", "nav", "faults"}
 AUTOPILOTS = ("lq_rudder", "lq_torque_alloc", "lq_integral_roll", "feedback_linearization")
 PRIORITIES = ("roll", "pitch_yaw")
-SENSOR_PROFILES = ("config", "ideal", "mild", "fls")  # sensors/src/sonar_config.cpp
+SENSOR_PROFILES = ("config", "ideal", "mild", "fls", "realistic")  # sensors/src/sonar_config.cpp
 
 
 @dataclass

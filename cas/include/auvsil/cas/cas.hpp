@@ -33,6 +33,11 @@
 //   Edge following ends back on the waypoint line past the obstacle (and after
 //   edge_min_duration_s); the ice depth is then reset (10.4).
 //
+// Sonar input: each frame first passes the ping-to-ping echo confirmation (echo_filter.hpp:
+// a ghost in one frame is dropped, a dropout after an echo is filled); the predictive
+// triggers (cases 1-2) must then hold over trigger_confirm_frames frames. Both off with the
+// thesis's parameters.
+//
 // Safe reaction to missing/stale/invalid sonar: after sonar_loss_grace_s without a usable
 // frame the CAS enters safe_hold: it holds the heading it had (no turn into unseen terrain),
 // selects pitch/yaw priority, and
@@ -50,6 +55,7 @@
 #include <optional>
 #include <string>
 
+#include "auvsil/cas/echo_filter.hpp"
 #include "auvsil/cas/edge_follower.hpp"
 #include "auvsil/cas/health.hpp"
 #include "auvsil/cas/ice_detection.hpp"
@@ -85,6 +91,9 @@ class CollisionAvoidance {
  private:
   void enter(Mode m, double t_s, std::string reason);
   double speed(const VehicleState& s) const;
+  // m with the side-scan ranges replaced by their averages (side_scan_average_s): the side
+  // of a manoeuvre is chosen on these, so range noise does not toss a near tie.
+  SonarMeasurements averaged_sides(const SonarMeasurements& m) const;
   void start_reflexive(const VehicleState& s, const GuidanceInput& g, const SonarMeasurements& m,
                        Trigger trig, double t_s, const std::string& why);
   void start_edge(const VehicleState& s, const GuidanceInput& g, const SonarMeasurements& m,
@@ -94,6 +103,7 @@ class CollisionAvoidance {
   Mode mode_ = Mode::kTransit;
   std::string reason_ = "start";
   double mode_start_s_ = 0.0;
+  EchoFilter echo_filter_;
   IceDetector ice_;
   ReflexiveManoeuvre reflexive_;
   EdgeFollower edge_;
@@ -115,6 +125,10 @@ class CollisionAvoidance {
   double depth_exit_since_s_ = -1.0;
   double hold_yaw_ = 0.0, hold_depth_ = 0.0;
   Trigger last_trigger_ = Trigger::kNone;
+  double sss_mean_m_[2] = {-1.0, -1.0};  // port, starboard averages (-1: none yet)
+  int64_t sss_frame_us_ = -1;
+  int trigger_streak_ = 0;         // consecutive frames in which case 1 or 2 held
+  int64_t trigger_frame_us_ = -1;  // the frame last counted in it
   int32_t reflexive_count_ = 0, edge_count_ = 0;
   int32_t skipped_waypoint_ = -1;
   double last_min_depth_ = 0.0;

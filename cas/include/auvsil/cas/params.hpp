@@ -37,6 +37,9 @@ struct CasParams {
   // The predictive triggers (cases 1, 2) fire at critical_distance + this: the manoeuvre's
   // 180 deg turn still runs on towards the obstacle for about a turn radius.
   double trigger_margin_m = 5.0;
+  // Case 3 fires this far outside the critical distance (0 = at it, the thesis): the
+  // distance closed during the echo confirmation and the start of the turn.
+  double breach_margin_m = 0.0;
   double max_pitch_tolerance_rad = 0.0523598775598299;  // "at maximum pitch" within 3 deg (10.2.2)
   double reflexive_pitch_rad = 0.7853981633974483;      // climb pitch of the manoeuvre (45 deg)
   double climb_pitch_gain_radpm = 0.08;                 // pitch per metre of depth error
@@ -44,19 +47,35 @@ struct CasParams {
   double turn_tolerance_rad = 0.17453292519943295;      // 180 deg turn done within 10 deg
   double turn_rate_radps = 0.0907571;                   // yaw reference ramp rate in turns
   double max_turn_lead_rad = 0.7853981633974483;        // ramp never leads the vehicle by more
-  int max_extra_loops = 2;                              // extra 360 deg loops for climb (11.1)
-  double rejoin_cross_track_m = 5.0;                    // rejoin done within this |xte|
+  // Step 3 turns the other way round from step 1 when the side-scans find that side roomier
+  // by more than this at its start (the thesis turns the same way: 1e9 = off).
+  double turn_back_side_margin_m = 1e9;
+  // Side-scan ranges are averaged over about this long (first-order, per 10 Hz frame) before
+  // a manoeuvre's side is chosen on them (0 = the latest frame, the thesis).
+  double side_scan_average_s = 0.0;
+  // The backtrack (step 2) ends early at an obstacle ahead closer than this: critical
+  // distance + trigger margin + a turn radius leaves room for the turn back (the thesis
+  // backtracks blind: 0 = off).
+  double backtrack_stop_m = 0.0;
+  int max_extra_loops = 2;                                   // extra 360 deg loops for climb (11.1)
+  double rejoin_cross_track_m = 5.0;                         // rejoin done within this |xte|
   double rejoin_heading_tolerance_rad = 0.3490658503988659;  // and this heading error (20 deg)
   double rejoin_max_dive_rad = 1.0471975511965976;  // hand back when BF dives less (60 deg: off)
   double rejoin_timeout_s = 120.0;                  // rejoin gives up and hands back
   double retrigger_holdoff_s = 5.0;                 // no re-trigger within this of a phase start
   double min_climb_room_m = 3.0;  // less room above the vehicle than this: edge follower instead
-  double gradient_min_baseline_m = 2.0;
+  double gradient_min_baseline_m = 2.0;  // FLS point pairs closer than this give no gradient
+  // Case 1's bottom gradient: a total-least-squares line through the contiguous echoes up to
+  // this far from the lower one (0 = the thesis's pair at the baseline). Range noise of
+  // sigma over a pair at baseline b tilts the gradient by about sqrt(2) sigma / b.
+  double gradient_fit_length_m = 0.0;
+  // Cases 1 and 2 fire only when they hold in this many consecutive sonar frames (1 = at
+  // once, the thesis); each extra frame costs 0.1 s of reaction at 10 Hz.
+  int trigger_confirm_frames = 1;
   // A face steeper than the remaining pitch authority whose top is out of view is assumed to
   // go on this far above the highest echo (10.2.1: "bottom gradient constant").
   double gradient_extrapolation_m = 30.0;
-  double face_gap_m = 5.0;  // adjacent FLS echoes farther apart belong to different objects  // FLS
-                            // point pairs closer than this give no gradient
+  double face_gap_m = 5.0;  // adjacent FLS echoes farther apart belong to different objects
 
   // Transit dive limiter: a bottom follower asking to dive steeper than this (e.g. with no
   // altimeter return it regulates towards the altitude at full pitch) is passed as a
@@ -106,11 +125,17 @@ struct CasParams {
   double ice_provisional_max_roll_rad = 0.0;  // rolled scans may set a provisional ice depth
 
   // ---- sonar validation -----------------------------------------------------
-  double sonar_max_age_s = 0.35;              // older sonar data is stale
-  double sonar_min_valid_fls_fraction = 0.5;  // fewer valid FLS beams: sonar unusable
-  double sonar_loss_grace_s = 0.5;            // unusable this long: safe hold
-  double sonar_recover_dwell_s = 1.0;         // usable again this long: leave safe hold
-  bool safe_hold_climb_without_ice = true;    // open water: climb to min depth when blind
+  // Ping-to-ping echo confirmation (echo_filter.hpp); window 1 = off (the thesis).
+  int echo_confirm_window = 1;                    // frames compared
+  int echo_confirm_hits = 2;                      // frames of the window that must hold the echo
+  double echo_confirm_tolerance_m = 1.0;          // match tolerance, constant part
+  double echo_confirm_tolerance_fraction = 0.03;  // ... and the part proportional to range
+  int echo_hold_frames = 1;                       // dropouts filled after a confirmed echo
+  double sonar_max_age_s = 0.35;                  // older sonar data is stale
+  double sonar_min_valid_fls_fraction = 0.5;      // fewer valid FLS beams: sonar unusable
+  double sonar_loss_grace_s = 0.5;                // unusable this long: safe hold
+  double sonar_recover_dwell_s = 1.0;             // usable again this long: leave safe hold
+  bool safe_hold_climb_without_ice = true;        // open water: climb to min depth when blind
   // ---- input watchdogs and fail-safe reactions (health.hpp, docs/faults.md) --
   double state_max_age_s = 0.5;       // older STATE_EST: navigation lost
   double guidance_max_age_s = 0.5;    // older GUIDANCE: guidance lost

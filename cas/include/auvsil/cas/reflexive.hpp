@@ -54,8 +54,13 @@ TriggerResult pitch_rate_trigger(const SonarMeasurements& sonar, const VehicleSt
 // critical distance of an FLS echo ahead (10.2.2).
 TriggerResult pitch_limit_trigger(const SonarMeasurements& sonar, const VehicleState& state,
                                   const CasParams& p);
-// Case 3: any valid echo already inside the critical distance (10.2.3).
+// Case 3: any valid echo already inside the critical distance (10.2.3), or within
+// breach_margin_m of it.
 TriggerResult breach_trigger(const SonarMeasurements& sonar, const CasParams& p);
+
+// The side whose side-scan range is larger by more than margin_m, kNone when neither is or
+// either is invalid.
+Side roomier_side(const SonarMeasurements& sonar, double margin_m);
 
 // Side by the larger side-scan range, starboard when equal (within tolerance) or unknown.
 Side choose_side(const SonarMeasurements& sonar, double equal_tolerance_m);
@@ -67,6 +72,20 @@ enum class ReflexivePhase : int8_t {
   kBacktrack = 2,  // 2. go back x m and climb y m (extra 360 deg loops when the climb lags)
   kTurnBack = 3,   // 3. turn 180 deg again
   kRejoin = 4,     // 4. back to the planned path, then control returns to the navigation
+};
+
+// What the sonar tells the manoeuvre (cas.cpp fills it each step).
+struct ReflexiveSensing {
+  // The FLS sees terrain ahead (not ice): the rejoin hands back to the bottom follower only
+  // when it would not dive towards it.
+  bool terrain_ahead = false;
+  // Horizontal distance of the nearest obstacle ahead at the vehicle's depth band
+  // (nearest_obstacle_ahead_m with the leg's altitude), negative when none: the backtrack
+  // (step 2) ends early, and the turn back starts, once it is within backtrack_stop_m.
+  double obstacle_ahead_m = -1.0;
+  // The side the side-scans find roomier (roomier_side), kNone if neither: the turn back
+  // (step 3) goes that way, else the same way as step 1.
+  Side roomier = Side::kNone;
 };
 
 struct ReflexiveCommand {
@@ -84,11 +103,9 @@ class ReflexiveManoeuvre {
   void start(const VehicleState& state, double yaw_unwrapped_rad, const GuidanceInput& guidance,
              Side side, Trigger trigger, double min_depth_m, double t_s, const CasParams& p);
   // One step; returns the command. done() turns true when control goes back to navigation.
-  // terrain_ahead: the FLS sees something ahead (not ice). The rejoin hands back to the
-  // bottom follower only when it would not dive towards it (see the .cpp).
   ReflexiveCommand step(const VehicleState& state, double yaw_unwrapped_rad,
                         const GuidanceInput& guidance, double min_depth_m, double t_s,
-                        const CasParams& p, bool terrain_ahead = false);
+                        const CasParams& p, const ReflexiveSensing& seen = {});
   bool active() const { return phase_ != ReflexivePhase::kNone; }
   bool done() const { return done_; }
   ReflexivePhase phase() const { return phase_; }

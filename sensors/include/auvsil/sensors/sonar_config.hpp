@@ -32,6 +32,8 @@ SonarFileConfig load_sonar_config(const std::string& path);
 //   ideal   no noise (the thesis's sonar)
 //   mild    range sigma 0.05 m + 0.2 % of range, 1 % dropouts
 //   fls     range sigma 0.1 m + 0.5 % of range, 5 % dropouts (FLS-class; the noise campaign)
+//   realistic  mild, plus echoes lost beyond 80 deg incidence and 0.2 % ghost echoes
+//           (typical of sonars of this class: config/sensors/sonar.yaml)
 // Throws ConfigError on another name.
 void apply_sensor_profile(const std::string& profile, NoiseConfig& noise);
 
