@@ -8,7 +8,9 @@
 #include "auvsil/config/scenario.hpp"
 #include "auvsil/runtime/bus.hpp"
 #include "auvsil/runtime/cli.hpp"
+#include "auvsil/runtime/decode.hpp"
 #include "auvsil/runtime/lockstep.hpp"
+#include "auvsil/sonar_image_t.hpp"
 #include "auvsil/test_value_t.hpp"
 
 using namespace auvsil::runtime;
@@ -43,6 +45,109 @@ TEST(Bus, RefusesTtlAboveZeroAndNonMulticast) {
   EXPECT_THROW(check_bus_url("udpm://10.0.0.1:7667?ttl=0"), ConfigError);
   EXPECT_THROW(check_bus_url("tcpq://localhost:7700"), ConfigError);
   for (int i = 0; i < 20; ++i) EXPECT_NO_THROW(check_bus_url(random_bus_url()));
+}
+
+TEST(Bus, EveryTtlCountsAndAllowTtlLetsItThroughWithAWarning) {
+  // liblcm takes the last ttl=, so a ttl=0 in front of another is no excuse.
+  EXPECT_THROW(check_bus_url("udpm://239.255.76.3:7667?ttl=0&ttl=3"), ConfigError);
+  EXPECT_THROW(check_bus_url("udpm://239.255.76.3:7667?ttl=3&ttl=0"), ConfigError);
+  EXPECT_THROW(check_bus_url("udpm://239.255.76.3:7667?recv_buf_size=9&ttl=1"), ConfigError);
+  EXPECT_THROW(check_bus_url("udpm://239.255.76.3:7667?ttl=", true), ConfigError);
+  EXPECT_THROW(check_bus_url("udpm://239.255.76.3:7667?ttl=-1", true), ConfigError);
+  EXPECT_THROW(check_bus_url("udpm://239.255.76.3:7667?ttl=0x1", true), ConfigError);
+  EXPECT_THROW(check_bus_url("udpm://239.255.76.3:7667?ttl=256", true), ConfigError);
+  EXPECT_THROW(check_bus_url("udpm://239.255.376.3:7667?ttl=0"), ConfigError);
+  EXPECT_THROW(check_bus_url("udpm://239.255.76.3:70000?ttl=0"), ConfigError);
+  EXPECT_EQ(check_bus_url("udpm://239.255.76.3:7667?recv_buf_size=9&ttl=0"), 0);
+  EXPECT_EQ(check_bus_url("udpm://239.255.76.3:7667?ttl=0&ttl=3", true), 3);
+  EXPECT_EQ(check_bus_url("udpm://239.255.76.3:7667?ttl=1", true), 1);
+  EXPECT_EQ(check_bus_url("memq://", true), 0);
+  try {
+    check_bus_url("udpm://239.255.76.3:7667?ttl=1");
+    ADD_FAILURE() << "ttl=1 accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("--allow-ttl"), std::string::npos) << e.what();
+  }
+  ::testing::internal::CaptureStderr();
+  EXPECT_EQ(accept_bus_url("prog", "udpm://239.255.76.3:7667?ttl=2", true), 2);
+  const std::string warned = ::testing::internal::GetCapturedStderr();
+  EXPECT_NE(warned.find("prog: warning"), std::string::npos) << warned;
+  EXPECT_NE(warned.find("ttl=2"), std::string::npos) << warned;
+  ::testing::internal::CaptureStderr();
+  EXPECT_EQ(accept_bus_url("prog", "udpm://239.255.76.3:7667?ttl=0", true), 0);
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+  EXPECT_THROW(accept_bus_url("prog", "udpm://239.255.76.3:7667?ttl=2", false), ConfigError);
+  // The control bus of an accepted URL keeps its query.
+  EXPECT_EQ(control_url("udpm://239.255.76.3:7666?ttl=1"), "udpm://239.255.76.3:7667?ttl=1");
+}
+
+namespace {
+template <class T>
+std::vector<uint8_t> encoded(const T& msg) {
+  std::vector<uint8_t> b(static_cast<size_t>(msg.getEncodedSize()));
+  msg.encode(b.data(), 0, static_cast<int>(b.size()));
+  return b;
+}
+void put_be32(std::vector<uint8_t>& b, size_t at, int32_t v) {
+  for (int i = 0; i < 4; ++i)
+    b[at + i] = static_cast<uint8_t>(static_cast<uint32_t>(v) >> (24 - 8 * i));
+}
+}  // namespace
+
+TEST(Decode, DamagedLengthsAreRefusedWithoutThrowing) {
+  auvsil::sim_clock_t c{};
+  c.reason = "mission complete";
+  const auto good = encoded(c);
+  auvsil::sim_clock_t out;
+  EXPECT_TRUE(safe_decode(good.data(), static_cast<int>(good.size()), out));
+  EXPECT_EQ(out.reason, "mission complete");
+  // The reason's length field follows hash, utime, tick, tick_period_us, mode and command.
+  const size_t at = 8 + 8 + 8 + 8 + 1 + 1;
+  for (int32_t len : {-1, -1000, 0, 0x7fffffff, 1 << 30}) {
+    auto bad = good;
+    put_be32(bad, at, len);
+    bool ok = true;
+    EXPECT_NO_THROW(ok = safe_decode(bad.data(), static_cast<int>(bad.size()), out)) << len;
+    EXPECT_FALSE(ok) << "string length " << len;
+  }
+  auto longer = good;  // trailing bytes: not exactly one message
+  longer.push_back(0);
+  EXPECT_FALSE(safe_decode(longer.data(), static_cast<int>(longer.size()), out));
+  EXPECT_FALSE(safe_decode(good.data(), static_cast<int>(good.size()) - 1, out));
+  EXPECT_FALSE(safe_decode(good.data(), 4, out));
+  // Another type's bytes (fingerprint) are refused.
+  auvsil::test_value_t v{};
+  const auto other = encoded(v);
+  EXPECT_FALSE(safe_decode(other.data(), static_cast<int>(other.size()), out));
+  // lcm-gen's decoders throw on a string length of 0 or below and on a negative length of a
+  // primitive array (sonar_image_t.data): safe_decode turns both into a refusal.
+  auto zero = good;
+  put_be32(zero, at, 0);
+  EXPECT_ANY_THROW(out.decode(zero.data(), 0, static_cast<int>(zero.size())));
+  auvsil::sonar_image_t image{};
+  image.encoding = "png";
+  image.data.assign(10, 7);
+  image.n_bytes = 10;
+  auto ib = encoded(image);
+  put_be32(ib, ib.size() - 10 - 4, -7);  // n_bytes
+  auvsil::sonar_image_t iout;
+  EXPECT_ANY_THROW(iout.decode(ib.data(), 0, static_cast<int>(ib.size())));
+  bool ok = true;
+  EXPECT_NO_THROW(ok = safe_decode(ib.data(), static_cast<int>(ib.size()), iout));
+  EXPECT_FALSE(ok);
+  // A negative count of a string array (sim_silent_t.n_channels): refused as well.
+  auvsil::sim_silent_t silent{};
+  silent.node = "gnc";
+  silent.channels = {"STATE_EST"};
+  silent.n_channels = 1;
+  auto sb = encoded(silent);
+  const size_t n_at = 8 + 8 + 4 + silent.node.size() + 1;
+  sb[n_at] = 0xff;
+  sb[n_at + 1] = 0xff;  // n_channels = -1
+  auvsil::sim_silent_t sout;
+  ok = true;
+  EXPECT_NO_THROW(ok = safe_decode(sb.data(), static_cast<int>(sb.size()), sout));
+  EXPECT_FALSE(ok);
 }
 
 TEST(Cli, ParsesAndRefusesBadArguments) {

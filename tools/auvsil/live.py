@@ -28,6 +28,7 @@ import time
 
 import numpy as np
 
+from .bus import DEFAULT_URL, BusUrlError, accept_url
 from .logs import lcm_type
 
 MODE_NAMES = {0: "disabled", 1: "transit", 2: "reflexive", 3: "depth_limit",
@@ -196,7 +197,10 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m auvsil.live",
                                  description="Live plot of a run or a replayed log.")
     ap.add_argument("--url", default=os.environ.get("LCM_DEFAULT_URL", ""),
-                    help="LCM URL (default: $LCM_DEFAULT_URL or LCM's default)")
+                    help=f"LCM URL (default: $LCM_DEFAULT_URL or {DEFAULT_URL}); ttl > 0 "
+                         "is refused")
+    ap.add_argument("--allow-ttl", action="store_true",
+                    help="accept a udpm URL with ttl > 0 (traffic leaves the host; warns)")
     ap.add_argument("--rate", type=float, default=4.0, help="redraws per second (default 4)")
     ap.add_argument("--frames", type=int, help="stop after this many redraws")
     ap.add_argument("--duration", type=float, help="stop after this many wall seconds")
@@ -209,6 +213,12 @@ def main(argv=None) -> int:
     a = ap.parse_args(argv)
     if a.rate <= 0:
         ap.error("--rate must be > 0")
+    a.url = a.url or DEFAULT_URL
+    try:
+        accept_url("auvsil.live", a.url, a.allow_ttl)
+    except BusUrlError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
     import lcm
     import matplotlib
 
@@ -224,7 +234,7 @@ def main(argv=None) -> int:
     if not headless:
         plt.ion()
     try:
-        lc = lcm.LCM(a.url) if a.url else lcm.LCM()
+        lc = lcm.LCM(a.url)
     except Exception as e:  # noqa: BLE001 - lcm raises a plain error for bad URLs
         print(f"error: cannot open LCM {a.url!r}: {e}", file=sys.stderr)
         return 2
@@ -238,7 +248,7 @@ def main(argv=None) -> int:
     fig = LiveFigure(plt)
     if not headless:
         plt.show(block=False)
-    print(f"listening on {a.url or 'default LCM URL'}", flush=True)
+    print(f"listening on {a.url}", flush=True)
     t0 = time.monotonic()
     frames = 0
     period = 1.0 / a.rate

@@ -33,6 +33,7 @@ std::vector<std::string> split(const std::string& s, char sep) {
 int main(int argc, char** argv) {
   const std::vector<OptionSpec> specs = {
       {"url", "URL", "LCM bus of the run (udpm://239.255.76.N:PORT?ttl=0 or memq://)"},
+      {"allow-ttl", "", "accept a udpm URL with ttl > 0 (traffic leaves the host; warns)"},
       {"participants", "A,B,..", "names of the nodes to wait for (required)"},
       {"tick-hz", "HZ", "base tick rate (default 50)"},
       {"max-time-s", "S", "simulated time limit (default 600)"},
@@ -75,7 +76,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     url = arg_text(args, "url", "udpm://239.255.76.67:7667?ttl=0");
-    check_bus_url(url);
+    accept_bus_url("auvsil_clock", url, arg_flag(args, "allow-ttl"));
     opt.participants = split(arg_text(args, "participants", ""), ',');
     if (opt.participants.empty()) throw ConfigError("--participants is required");
     const double tick_hz = arg_number(args, "tick-hz", 50.0, 1.0, 10000.0);

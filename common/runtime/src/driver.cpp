@@ -33,7 +33,16 @@ int handle_either(lcm::LCM& bus, lcm::LCM& control, int timeout_ms) {
 NodeDriver::NodeDriver(NodeBase& node, lcm::LCM& bus, lcm::LCM& control, DriverOptions options)
     : node_(node), lcm_(bus), control_(control), options_(options) {
   if (!options_.control_sink) {
-    subs_.push_back(lcm_.subscribe(kClockChannel, &NodeDriver::on_clock, this));
+    subs_.push_back(lcm_.subscribeFunction(
+        kClockChannel,
+        +[](const lcm::ReceiveBuffer* rbuf, const std::string& ch, NodeDriver* d) {
+          sim_clock_t m;
+          if (safe_decode(rbuf, m))
+            d->on_clock(rbuf, ch, &m);
+          else
+            ++d->damaged_[kClockChannel];
+        },
+        this));
     subs_.back()->setQueueCapacity(1 << 20);
   }
   for (auto& in : node_.inputs_) {
@@ -49,7 +58,16 @@ NodeDriver::NodeDriver(NodeBase& node, lcm::LCM& bus, lcm::LCM& control, DriverO
     subs_.back()->setQueueCapacity(1 << 20);
   }
   if (node_.fault_input_) {
-    subs_.push_back(lcm_.subscribe(kSilentChannel, &NodeDriver::on_silent, this));
+    subs_.push_back(lcm_.subscribeFunction(
+        kSilentChannel,
+        +[](const lcm::ReceiveBuffer* rbuf, const std::string& ch, NodeDriver* d) {
+          sim_silent_t m;
+          if (safe_decode(rbuf, m))
+            d->on_silent(rbuf, ch, &m);
+          else
+            ++d->damaged_[kSilentChannel];
+        },
+        this));
     subs_.back()->setQueueCapacity(1 << 20);
   }
   for (auto& in : node_.inputs_) in->set_receiver(node_.name());
@@ -129,6 +147,27 @@ void NodeDriver::report_faults() const {
                    static_cast<unsigned long long>(out->withheld));
 }
 
+void NodeDriver::report_decode_errors(bool final) {
+  for (const auto& [channel, n] : damaged_) {
+    if (!final) break;
+    std::fprintf(stderr, "[%s] %s: %llu damaged message%s dropped (not a whole %s)\n",
+                 node_.name().c_str(), channel.c_str(), static_cast<unsigned long long>(n),
+                 n == 1 ? "" : "s", channel == kClockChannel ? "sim_clock_t" : "sim_silent_t");
+  }
+  for (auto& in : node_.inputs_) {
+    if (in->decode_errors == in->decode_errors_reported) continue;
+    if (!final && in->decode_errors_reported > 0) continue;
+    std::fprintf(stderr,
+                 "[%s] input %s: %llu message%s dropped that %s not a whole %s (another type or "
+                 "damaged bytes on the channel)\n",
+                 node_.name().c_str(), in->spec.channel.c_str(),
+                 static_cast<unsigned long long>(in->decode_errors),
+                 in->decode_errors == 1 ? "" : "s", in->decode_errors == 1 ? "is" : "are",
+                 in->spec.type.c_str());
+    in->decode_errors_reported = in->decode_errors;
+  }
+}
+
 NodeDriver::~NodeDriver() {
   for (auto* s : subs_) lcm_.unsubscribe(s);
 }
@@ -147,6 +186,7 @@ void NodeDriver::deliver_clock(const sim_clock_t& clock) {
     stop_reason_ = msg->reason;
     node_.finish();
     report_faults();
+    report_decode_errors(true);
     return;
   }
   if (state_ == State::kJoining) {
@@ -197,6 +237,7 @@ void NodeDriver::try_step(WallClock::time_point now) {
       missing_stamp = expected;
     }
   }
+  report_decode_errors(false);
   if (!ready) {
     if (seconds(now - pending_since_) > options_.input_timeout_s) {
       std::ostringstream s;

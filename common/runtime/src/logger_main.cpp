@@ -56,7 +56,7 @@ struct Logger {
     log->writeEvent(&ev);
     if (channel != kClockChannel) return;
     sim_clock_t c;
-    if (c.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) < 0) return;
+    if (!safe_decode(rbuf, c)) return;
     last_clock = WallClock::now();
     started = true;
     if (c.command == sim_clock_t::COMMAND_STOP) {
@@ -77,6 +77,7 @@ struct Logger {
 int main(int argc, char** argv) {
   const std::vector<OptionSpec> specs = {
       {"url", "URL", "LCM bus of the run (udpm://239.255.76.N:PORT?ttl=0)"},
+      {"allow-ttl", "", "accept a udpm URL with ttl > 0 (traffic leaves the host; warns)"},
       {"log", "FILE", "log file to write (overwritten) (required)"},
       {"name", "NAME", "participant name (default logger)"},
       {"clock-timeout-s", "S", "wall seconds without SIM_CLOCK before giving up (default 30)"},
@@ -109,7 +110,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     url = arg_text(args, "url", "udpm://239.255.76.67:7667?ttl=0");
-    check_bus_url(url);
+    accept_bus_url("auvsil_logger", url, arg_flag(args, "allow-ttl"));
     path = arg_text(args, "log", "");
     if (path.empty()) throw ConfigError("--log FILE is required");
     clock_timeout_s = arg_number(args, "clock-timeout-s", 30.0, 0.1, 3600.0);

@@ -30,6 +30,7 @@ std::vector<OptionSpec> common_options() {
   return {
       {"url", "URL",
        "LCM bus (default $AUVSIL_LCM_URL or udpm://239.255.76.67:7667?ttl=0; ttl>0 refused)"},
+      {"allow-ttl", "", "accept a udpm URL with ttl > 0 (traffic leaves the host; warns)"},
       {"scenario", "FILE", "scenario YAML (config/scenarios/NAME.yaml)"},
       {"config-dir", "DIR",
        "folder with vehicle/, sensors/, gnc/, cas/ configs (default <repo>/config)"},
@@ -135,7 +136,7 @@ int run_node_main(int argc, char** argv, const NodeFactory& factory) {
   std::string url;
   try {
     url = arg_text(args, "url", default_url());
-    check_bus_url(url);
+    accept_bus_url(node->name(), url, arg_flag(args, "allow-ttl"));
     dopt.input_timeout_s = arg_number(args, "input-timeout-s", 10.0, 0.01, 3600.0);
     dopt.clock_timeout_s = arg_number(args, "clock-timeout-s", 30.0, 0.1, 3600.0);
     if (args.count("name")) node->set_name(args.at("name"));

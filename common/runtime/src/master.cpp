@@ -42,8 +42,15 @@ ClockMaster::ClockMaster(lcm::LCM& bus, lcm::LCM* control, MasterOptions options
   if (options_.participants.empty()) throw ConfigError("the clock master needs participants");
   if (options_.realtime && options_.speed <= 0.0) options_.speed = 1.0;
   if (control_) {
-    subs_.push_back(control_->subscribe(kJoinChannel, &ClockMaster::on_join, this));
-    subs_.push_back(control_->subscribe(kAckChannel, &ClockMaster::on_ack, this));
+    // Raw subscriptions decoded by safe_decode: damaged control messages are dropped.
+    for (const char* ch : {kJoinChannel, kAckChannel}) {
+      subs_.push_back(control_->subscribeFunction(
+          ch,
+          +[](const lcm::ReceiveBuffer* rbuf, const std::string& channel, ClockMaster* m) {
+            m->on_control_message(channel, rbuf->data, static_cast<int>(rbuf->data_size));
+          },
+          this));
+    }
   }
   created_ = WallClock::now();
 }
@@ -53,13 +60,19 @@ ClockMaster::~ClockMaster() {
 }
 
 void ClockMaster::on_control_message(const std::string& channel, const void* data, int size) {
+  bool ok = true;
   if (channel == kAckChannel) {
     tick_ack_t m;
-    if (m.decode(data, 0, size) > 0) on_ack(nullptr, channel, &m);
+    ok = safe_decode(data, size, m);
+    if (ok) on_ack(nullptr, channel, &m);
   } else if (channel == kJoinChannel) {
     node_join_t m;
-    if (m.decode(data, 0, size) > 0) on_join(nullptr, channel, &m);
+    ok = safe_decode(data, size, m);
+    if (ok) on_join(nullptr, channel, &m);
   }
+  if (!ok && damaged_[channel]++ == 0)
+    std::fprintf(stderr, "[clock] damaged %s message dropped (%d bytes that are not a whole %s)\n",
+                 channel.c_str(), size, channel == kAckChannel ? "tick_ack_t" : "node_join_t");
 }
 
 void ClockMaster::on_join(const lcm::ReceiveBuffer*, const std::string&, const node_join_t* msg) {
@@ -134,6 +147,9 @@ void ClockMaster::stop(const std::string& reason, const std::string& by, bool fa
   summary_.ended_by = by;
   summary_.sim_time_s = 1e-6 * static_cast<double>(c.utime);
   summary_.wall_time_s = seconds(now - (started_ ? start_ : created_));
+  for (const auto& [ch, n] : damaged_)
+    std::fprintf(stderr, "[clock] %s: %llu damaged message%s dropped\n", ch.c_str(),
+                 static_cast<unsigned long long>(n), n == 1 ? "" : "s");
 }
 
 void ClockMaster::poll(WallClock::time_point now) {

@@ -138,7 +138,7 @@ class LogReplayer : public NodeBase {
       const auto* data = static_cast<const uint8_t*>(ev->data);
       if (ev->channel == kSilentChannel) {
         sim_silent_t s;
-        if (s.decode(ev->data, 0, ev->datalen) < 0)
+        if (!safe_decode(ev->data, ev->datalen, s))
           throw ConfigError(path_ + ": event " + std::to_string(index) +
                             " on SIM_SILENT is not a sim_silent_t");
         if (skip_nodes.count(s.node)) {
@@ -168,7 +168,7 @@ class LogReplayer : public NodeBase {
     for (const Event& e : events_) {
       if (e.channel != kSilentChannel) continue;
       sim_silent_t s;
-      s.decode(e.data.data(), 0, static_cast<int>(e.data.size()));
+      if (!safe_decode(e.data.data(), static_cast<int>(e.data.size()), s)) continue;
       for (Periodic& p : periodic_)
         if (std::find(s.channels.begin(), s.channels.end(), p.channel) != s.channels.end())
           p.stamps.insert(s.utime);

@@ -6,9 +6,14 @@
 
 namespace auvsil::runtime {
 
-// Throws ConfigError for a udpm URL with ttl > 0 or a malformed URL; memq://
-// and file-less providers pass.
-void check_bus_url(const std::string& url);
+// Checks a bus URL and returns its ttl (0 for memq://). Throws ConfigError for a
+// malformed URL, a provider other than udpm:// and memq://, a udpm URL without an
+// explicit ttl, and a ttl above 0 unless allow_ttl.
+int check_bus_url(const std::string& url, bool allow_ttl = false);
+
+// check_bus_url for a program's --url (allow_ttl: its --allow-ttl flag); a ttl above 0 it
+// lets through is announced by a warning on stderr naming the program.
+int accept_bus_url(const std::string& program, const std::string& url, bool allow_ttl);
 
 // The run's control bus for SIM_JOIN/SIM_ACK: the same udpm group on port + 1
 // (memq:// stays memq://).

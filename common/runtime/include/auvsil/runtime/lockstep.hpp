@@ -90,6 +90,9 @@ class NodeDriver {
   // Takes newly arrived FAULTS into the node's and the runtime's schedules (before a step).
   void take_faults(int64_t t_us);
   void report_faults() const;
+  // Inputs that dropped messages of another type or damaged bytes: reported on the first one
+  // while running (final = false) and with the total at the stop (final = true).
+  void report_decode_errors(bool final);
   void fail(const std::string& why);
   void ack(int8_t status, const std::string& reason, int64_t compute_us);
   template <class T>
@@ -113,6 +116,7 @@ class NodeDriver {
   WallClock::time_point last_join_{};
   int64_t steps_ = 0;
   std::string silent_target_;  // "node:<name>", set once the node holds a runtime fault
+  std::map<std::string, uint64_t> damaged_;  // SIM_CLOCK / SIM_SILENT messages that did not decode
 };
 
 struct MasterOptions {
@@ -168,6 +172,7 @@ class ClockMaster {
   std::map<std::string, int64_t> period_ticks_;  // joined participants
   std::set<std::string> waiting_;                // due at the current tick, not yet acked
   std::map<std::string, WallClock::time_point> last_ack_;
+  std::map<std::string, uint64_t> damaged_;  // control messages that did not decode
   bool started_ = false;
   bool done_ = false;
   bool end_after_tick_ = false;

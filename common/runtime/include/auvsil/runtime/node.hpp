@@ -36,6 +36,7 @@
 #include "auvsil/fault_t.hpp"
 #include "auvsil/faults/faults.hpp"
 #include "auvsil/runtime/corrupt.hpp"
+#include "auvsil/runtime/decode.hpp"
 #include "auvsil/runtime/errors.hpp"
 
 namespace auvsil::runtime {
@@ -94,7 +95,8 @@ class InputSlot {
   int64_t stamp_in_view_us = -1;  // stamp of the message in view, -1 = none yet
   int64_t stamp_arrived_us = -1;  // latest stamp received (or withheld), in view or not
   uint64_t received = 0;
-  uint64_t decode_errors = 0;
+  uint64_t decode_errors = 0;           // messages that were not a whole spec.type: dropped
+  uint64_t decode_errors_reported = 0;  // how many of them the node's log has reported
   // The fault targets that reach this input: "channel:NAME" and "channel:NAME@receiver".
   void set_receiver(const std::string& node) {
     target_all = "channel:" + spec.channel;
@@ -131,7 +133,7 @@ class Input : public detail::InputSlot {
 
   void receive(const lcm::ReceiveBuffer* rbuf) override {
     T msg;
-    if (msg.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) < 0) {
+    if (!safe_decode(rbuf, msg)) {  // another type on the channel, or damaged bytes
       ++decode_errors;
       return;
     }
