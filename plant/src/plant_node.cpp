@@ -119,6 +119,50 @@ class PlantNode : public runtime::NodeBase {
       clearance_ = std::make_unique<ClearanceModel>(
           ClearanceModel::flat(10000.0, std::nullopt, hull, settings_.clearance_max_distance_m));
     }
+    if (sc) check_geometry(*sc, s);
+  }
+
+  // A start whose hull is already in the bottom, the ice or the surface would end the run at
+  // tick 0, and a start or waypoint off the bottom grid flies over invented terrain: both are
+  // refused unless terrain.outside says what lies beyond the grid.
+  void check_geometry(const config::Scenario& sc, const PlantState& s) const {
+    const Clearance c = clearance_->query(s.pos_ned_m, s.R_nb());
+    if (c.contact != Contact::kNone) {
+      const char* what = c.contact == Contact::kBottom ? "in the bottom"
+                         : c.contact == Contact::kIce  ? "in the ice"
+                                                       : "through the surface";
+      char m[256];
+      std::snprintf(m, sizeof m,
+                    ": key start.depth_m: %g m puts the hull %s at north %g m, east %g m "
+                    "(altitude %.1f m)",
+                    sc.start.depth_m, what, sc.start.north_m, sc.start.east_m, c.altitude_m);
+      throw runtime::ConfigError(sc.file + m);
+    }
+    const YAML::Node t = sc.raw["terrain"];
+    if (t && t.IsMap() && t["outside"]) return;
+    const world::World& w = clearance_->bottom_world();
+    const double h = 0.5 * w.cell_m();
+    const auto off_grid = [&](double n, double e) {
+      return n < w.north_min_m() - h || n > w.north_max_m() + h || e < w.east_min_m() - h ||
+             e > w.east_max_m() + h;
+    };
+    const auto refuse = [&](const std::string& key, double n, double e) {
+      char m[320];
+      std::snprintf(m, sizeof m,
+                    ": key %s: north %g m, east %g m is outside the bottom grid %s (north %g .. "
+                    "%g m, east %g .. %g m); set terrain.outside (extend | an elevation) to "
+                    "fly beyond it",
+                    key.c_str(), n, e, sc.terrain.bottom_path.c_str(), w.north_min_m() - h,
+                    w.north_max_m() + h, w.east_min_m() - h, w.east_max_m() + h);
+      throw runtime::ConfigError(sc.file + m);
+    };
+    if (off_grid(sc.start.north_m, sc.start.east_m))
+      refuse("start", sc.start.north_m, sc.start.east_m);
+    for (size_t i = 0; i < sc.waypoints.size(); ++i) {
+      const auto& wp = sc.waypoints[i];
+      if (off_grid(wp.north_m, wp.east_m))
+        refuse("waypoints[" + std::to_string(i) + "]", wp.north_m, wp.east_m);
+    }
   }
 
   void step(const runtime::TickContext& ctx) override {

@@ -30,7 +30,7 @@ std::optional<Node> Scenario::block(const std::string& process) const {
 }
 
 Scenario load_scenario(const std::string& path) {
-  if (!fs::exists(path)) throw ConfigError(path + ": scenario file does not exist");
+  runtime::require_readable_file(path, "scenario file");
   Node top = Node::load_file(path);
   if (!top.is_map()) throw ConfigError(path + ": a scenario must be a YAML map");
   top.only_keys({"name", "description", "terrain", "start", "waypoints", "cas", "current",

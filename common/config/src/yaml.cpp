@@ -14,12 +14,15 @@ std::string fmt_range(double min, double max) {
 }  // namespace
 
 Node Node::load_file(const std::string& file) {
+  runtime::require_readable_file(file, "YAML file");
   try {
     return Node(YAML::LoadFile(file), file);
   } catch (const YAML::BadFile&) {
     throw ConfigError(file + ": cannot open file");
   } catch (const YAML::Exception& e) {
     throw ConfigError(file + ": line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  } catch (const std::exception& e) {  // e.g. a read error of the stream
+    throw ConfigError(file + ": cannot be read as YAML: " + e.what());
   }
 }
 
@@ -64,7 +67,12 @@ std::vector<Node> Node::sequence(const std::string& key) const {
 std::vector<std::string> Node::keys() const {
   std::vector<std::string> out;
   if (!node_.IsMap()) return out;
-  for (const auto& kv : node_) out.push_back(kv.first.as<std::string>());
+  for (const auto& kv : node_) {
+    if (!kv.first.IsScalar())
+      throw ConfigError(file_ + ": " + (path_.empty() ? "top level" : "key " + path_) +
+                        ": a key must be a plain word, not a list or map");
+    out.push_back(kv.first.as<std::string>());
+  }
   return out;
 }
 

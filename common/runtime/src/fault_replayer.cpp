@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 #include "auvsil/faults/faults.hpp"
 #include "auvsil/runtime/cli.hpp"
@@ -37,16 +38,27 @@ std::string fault_refusal(const fault_t& m) {
 }
 
 std::vector<fault_t> read_fault_log(const std::string& path) {
+  require_readable_file(path, "fault log");
   lcm::LogFile log(path, "r");
   if (!log.good()) throw ConfigError(path + ": cannot read the fault log");
   std::vector<fault_t> out;
   int64_t index = 0;
+  // liblcm skips bytes that are not an event and stops at a cut one without saying so; a fault
+  // log must be whole, so every byte has to belong to an event.
+  constexpr long kHeaderBytes = 4 + 8 + 8 + 4 + 4;  // sync, number, utime, channel and data size
+  long end_of_last = 0;
   while (const lcm::LogEvent* ev = log.readNextEvent()) {
     ++index;
+    const long end = std::ftell(log.getFilePtr());
+    const long begin = end - kHeaderBytes - static_cast<long>(ev->channel.size()) - ev->datalen;
+    if (begin != end_of_last)
+      throw ConfigError(path + ": " + std::to_string(begin - end_of_last) + " bytes before event " +
+                        std::to_string(index) + " are not an LCM event (a damaged fault log)");
+    end_of_last = end;
     if (ev->channel != "FAULTS") continue;
     fault_t f;
     const std::string where = path + ": event " + std::to_string(index) + " on FAULTS";
-    if (f.decode(ev->data, 0, ev->datalen) < 0)
+    if (!safe_decode(ev->data, ev->datalen, f))
       throw ConfigError(where +
                         " is not a fault_t (a log from an older auvsil? rewrite it "
                         "with python -m auvsil.faults)");
@@ -54,6 +66,12 @@ std::vector<fault_t> read_fault_log(const std::string& path) {
     if (!why.empty()) throw ConfigError(where + ": " + why);
     out.push_back(f);
   }
+  std::error_code ec;
+  const auto size = static_cast<long>(std::filesystem::file_size(path, ec));
+  if (!ec && size != end_of_last)
+    throw ConfigError(path + ": not a whole LCM event from byte " + std::to_string(end_of_last) +
+                      " on (" + std::to_string(size - end_of_last) + " bytes after " +
+                      std::to_string(index) + " whole events): a fault log cut short or damaged");
   std::stable_sort(out.begin(), out.end(), [](const fault_t& a, const fault_t& b) {
     return a.start_utime < b.start_utime;
   });

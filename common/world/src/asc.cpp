@@ -160,7 +160,8 @@ AscGrid parse_asc(std::istream& in, const std::string& source, const AscLimits& 
              std::to_string(limits.max_cells));
   const double extent = std::max(g.ncols, g.nrows) * g.cell_m;
   if (extent > limits.max_abs_coordinate_m) fail(source, lineno, "grid extent is absurdly large");
-  g.data.resize(static_cast<size_t>(cells));
+  // Memory grows with the rows actually read, not with what the header claims.
+  g.data.reserve(static_cast<size_t>(std::min<int64_t>(cells, int64_t{1} << 20)));
   (void)data_start;
   // Data: exactly nrows lines of exactly ncols values; the current line is the first.
   int row = 0;
@@ -192,7 +193,7 @@ AscGrid parse_asc(std::istream& in, const std::string& source, const AscLimits& 
              "value " + std::string(tok[c]) + " is an absurd elevation (|v| > " +
                  std::to_string(limits.max_abs_elevation_m) + " m)");
       }
-      g.data[static_cast<size_t>(row) * g.ncols + c] = v;
+      g.data.push_back(v);
     }
     ++row;
   }
@@ -204,6 +205,7 @@ AscGrid parse_asc(std::istream& in, const std::string& source, const AscLimits& 
 }
 
 AscGrid load_asc(const std::string& path, const AscLimits& limits) {
+  runtime::require_readable_file(path, "grid file");
   std::ifstream f(path);
   if (!f) throw runtime::ConfigError(path + ": cannot open the grid file");
   return parse_asc(f, path, limits);
