@@ -106,17 +106,21 @@ def test_read_asc_orientation_and_nodata(tmp_path):
 
 
 def test_read_asc_centre_header_and_errors(tmp_path):
+    # As strict as the C++ parser: the line and the field in every message.
     p = tmp_path / "c.asc"
-    p.write_text("ncols 2\nnrows 1\nxllcenter 0\nyllcenter 0\ncellsize 1\n1 2\n")
+    p.write_text("ncols 2\nnrows 2\nxllcenter 0\nyllcenter 0\ncellsize 1\n1 2\n3 4\n")
     g = read_asc(p)
     np.testing.assert_allclose(g.east, [0, 1])
-    np.testing.assert_allclose(g.north, [0])
+    np.testing.assert_allclose(g.north, [1, 0])
     p.write_text("ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 1\n1 2 3\n")
-    with pytest.raises(ScenarioError, match="3 values for 2 rows x 2 columns"):
+    with pytest.raises(ScenarioError, match=r"c.asc:6: data row 1 has 3 values, ncols = 2"):
         read_asc(p)
-    p.write_text("ncols 2\nnrows 1\nxllcorner 0\ncellsize 1\n1 2\n")
+    p.write_text("ncols 2\nnrows 2\nxllcorner 0\ncellsize 1\n1 2\n3 4\n")
     with pytest.raises(ScenarioError, match="yllcorner"):
         read_asc(p)
-    p.write_text("ncols 2\nnrows 1\nxllcorner 0\nyllcorner 0\ncellsize 1\n1 x\n")
-    with pytest.raises(ScenarioError, match="not all numbers"):
+    p.write_text("ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 1\n1 x\n3 4\n")
+    with pytest.raises(ScenarioError, match=r"c.asc:6: value 2 'x' is not a finite number"):
+        read_asc(p)
+    p.write_text("ncols 2\nnrows 1\nxllcorner 0\nyllcorner 0\ncellsize 1\n1 2\n")
+    with pytest.raises(ScenarioError, match=r"c.asc:2: nrows must be >= 2"):
         read_asc(p)

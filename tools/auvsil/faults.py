@@ -465,8 +465,12 @@ def load_script(path: str | Path, seed: int = 0, first_index: int = 0) -> list:
         doc = yaml.safe_load(path.read_text())
     except OSError as e:
         raise ValueError(f"{path}: cannot read: {e.strerror}") from e
+    except UnicodeDecodeError as e:
+        raise ValueError(f"{path}: not UTF-8 text ({e.reason} at byte {e.start})") from None
     except yaml.YAMLError as e:
         raise ValueError(f"{path}: not valid YAML: {e}") from e
+    except RecursionError:
+        raise ValueError(f"{path}: not a usable YAML document (nested too deeply)") from None
     return faults_from_script(doc, f" of {path.name}", seed, first_index)
 
 

@@ -11,7 +11,12 @@ The file is parsed here (the event format is that of ``lcm.EventLog``: sync word
 0xEDA1DA01, event number, receive time [us, wall clock], channel length, data
 length, channel, data), so a truncated last event (a killed run) or a damaged
 region is skipped instead of raising: ``log.truncated`` and ``log.corrupt_bytes``
-say so. ``LCM_SELF_TEST`` is skipped.
+say so. A damaged region is any run of bytes that is not an event (a bad sync word, a
+channel name that is not 1..255 printable ASCII characters, a length past the end of
+the file with events after it); reading resumes at the next sync word. LCM logs carry
+no checksum, so a damaged value inside a message that still has its type's
+fingerprint and length cannot be told from a real one. ``LogError`` is raised only for
+a file that cannot be read or holds no event at all. ``LCM_SELF_TEST`` is skipped.
 
 Decoding is lazy (a channel is decoded the first time it is asked for) and
 vectorised: the type's layout is read from the generated Python class
@@ -78,6 +83,10 @@ _PRIM = {
 
 class LogError(RuntimeError):
     """The file cannot be read as an LCM log at all."""
+
+
+def _printable(name: bytes) -> bool:
+    return name.isascii() and all(32 < b < 127 for b in name)
 
 
 def _ensure_types_path():
@@ -486,6 +495,12 @@ class Log:
             return self[name]
         return empty_channel(name)
 
+    @property
+    def bad_messages(self) -> int:
+        """Messages dropped so far (wrong type or inconsistent length) by the channels
+        decoded up to now."""
+        return sum(ch.n_bad for ch in self._cache.values())
+
     def decode_all(self) -> dict[str, Channel]:
         return {c: self[c] for c in self.channels}
 
@@ -497,6 +512,8 @@ def read_log(path, channels=None) -> Log:
     """Index an LCM log file. ``channels``: keep only these (others are not indexed)."""
     path = Path(path)
     try:
+        if path.is_dir():
+            raise LogError(f"{path}: is a directory, not a log file")
         raw = path.read_bytes()
     except OSError as e:
         raise LogError(f"{path}: cannot read: {e.strerror}") from e
@@ -511,11 +528,27 @@ def read_log(path, channels=None) -> Log:
     unpack = _HEADER.unpack_from
     hsize = _HEADER.size
     while pos < size:
-        if pos + hsize > size:
-            truncated = True
+        if pos + hsize > size:  # a header cut short, or a few stray bytes at the end
+            if raw[pos:pos + 4] == _SYNC_BYTES[:size - pos]:
+                truncated = True
+            else:
+                corrupt += size - pos
             break
         sync, _evno, utime, clen, dlen = unpack(raw, pos)
-        if sync != _SYNC or clen > 255:  # LCM channel names are < 64 bytes
+        dstart = pos + hsize + clen
+        end = dstart + dlen
+        # a channel name is 1..255 printable ASCII characters; anything else is damage
+        bad = sync != _SYNC or not 0 < clen <= 255
+        if not bad:
+            key = raw[pos + hsize:dstart]
+            bad = key not in chans and not _printable(key)
+        if not bad and end > size:
+            # the last event cut short, or a damaged length with events after it
+            bad = raw.find(_SYNC_BYTES, pos + 1) >= 0
+            if not bad:
+                truncated = True
+                break
+        if bad:
             nxt = raw.find(_SYNC_BYTES, pos + 1)
             if nxt < 0:
                 corrupt += size - pos
@@ -523,12 +556,6 @@ def read_log(path, channels=None) -> Log:
             corrupt += nxt - pos
             pos = nxt
             continue
-        dstart = pos + hsize + clen
-        end = dstart + dlen
-        if end > size:
-            truncated = True
-            break
-        key = raw[pos + hsize:dstart]
         ent = chans.get(key)
         if ent is None:
             ent = chans[key] = []
@@ -538,7 +565,7 @@ def read_log(path, channels=None) -> Log:
         ent += (dstart, dlen, utime)
         pos = end
         n_events += 1
-    if n_events == 0 and size > 0 and not raw.startswith(_SYNC_BYTES):
+    if n_events == 0 and size > 0 and not truncated:
         raise LogError(f"{path}: not an LCM log (no event found)")
     index, skipped = {}, {}
     for key, ent in chans.items():

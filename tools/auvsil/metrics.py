@@ -96,7 +96,7 @@ first contact) and ``first_contact_s``, ``min_clearance_t_s``,
 ``altitude_time_s`` (the time the two error metrics cover),
 ``altitude_error_max_m``, ``path_length_horizontal_m``, ``final_waypoint_index``,
 ``n_waypoints``, ``skipped_waypoints``, ``stop_reason``, ``log_events``,
-``log_truncated``.
+``log_truncated``, ``log_corrupt_bytes``, ``log_bad_messages``.
 """
 
 from __future__ import annotations
@@ -374,6 +374,8 @@ def compute_metrics(log, scenario=None, wall_time_s: float | None = None) -> dic
         m["completed"] = True
     m["log_events"] = log.n_events
     m["log_truncated"] = bool(log.truncated)
+    m["log_corrupt_bytes"] = int(log.corrupt_bytes)
+    m["log_bad_messages"] = int(log.bad_messages)
     return m
 
 

@@ -136,20 +136,13 @@ def _trim(s: str) -> str:
 
 
 def read_asc(path) -> Grid:
-    """Reads a grid written by write_asc (or any corner-form ESRI ASCII grid)."""
-    text = Path(path).read_text().split("\n")
-    header: dict[str, float] = {}
-    k = 0
-    while k < len(text) and text[k].split() and text[k].split()[0][0].isalpha():
-        key, val = text[k].split()
-        header[key.lower()] = float(val)
-        k += 1
-    nc, nr, cs = int(header["ncols"]), int(header["nrows"]), header["cellsize"]
-    rows = [list(map(float, ln.split())) for ln in text[k:] if ln.split()]
-    z = np.array(rows, float).reshape(nr, nc)
-    if "nodata_value" in header:
-        z[z == header["nodata_value"]] = np.nan
-    return Grid(z, cs, header["yllcorner"] + 0.5 * cs, header["xllcorner"] + 0.5 * cs)
+    """Reads an ESRI ASCII grid (corner or centre form) with the strict reader of
+    auvsil.scenario: a malformed file raises ``auvsil.scenario.GridError`` naming the file,
+    the line and the field."""
+    from .scenario import read_asc_file
+
+    a = read_asc_file(path)
+    return Grid(a.z, a.cellsize, a.south_center_m, a.west_center_m)
 
 
 # ---- building blocks -------------------------------------------------------------
