@@ -30,7 +30,8 @@ set -uo pipefail
 
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 PRESET=${AUVSIL_PRESET:-release}
-BIN="$ROOT/build/$PRESET/bin"
+# The binaries: $AUVSIL_BUILD_DIR/bin when set (tools/test.sh sets it), else the preset's.
+BIN="${AUVSIL_BUILD_DIR:-$ROOT/build/$PRESET}/bin"
 PY="$ROOT/.venv/bin/python"
 # The lcm wheel's real executables (the .venv/bin entries are Python wrappers that
 # do not pass signals on, so a logger behind one would never flush and exit).
@@ -202,6 +203,11 @@ cmd_run() {
     wait "$CLOCK_PID"
     clock_rc=$?
     CLOCK_PID=""
+    if [[ $clock_rc -ne 0 && $clock_rc -ne 1 ]]; then
+      # 2: refused its arguments or configuration; anything else: it died
+      echo "sil.sh: auvsil_host exited with code $clock_rc; see $out/logs/host.log" >&2
+      tail -n 5 "$out/logs/host.log" >&2
+    fi
   else
     local url
     url=$(new_url)
@@ -247,7 +253,10 @@ cmd_run() {
     dead=$DEAD
     stop_all
     if [[ -n $dead ]]; then
-      echo "{\"status\": \"failed\", \"reason\": \"$dead\"}" >"$out/clock.json"
+      local ticks  # how far the clock master got
+      ticks=$("$PY" -c "import json, sys; print(int(json.load(open(sys.argv[1]))['ticks']))" \
+        "$out/clock.json" 2>/dev/null) || ticks=0
+      echo "{\"status\": \"failed\", \"reason\": \"$dead\", \"ticks\": $ticks}" >"$out/clock.json"
       clock_rc=1
     fi
   fi
@@ -262,6 +271,12 @@ try:
 except (ValueError, KeyError):
     print(round(float(sys.argv[3]) - float(sys.argv[2]), 3))" "$status_json" "$wall_start" "$(date +%s.%N)")
 
+  # A run that never published tick 0 is not scored: no metrics.json.
+  if ! "$PY" -c "import json, sys; sys.exit(int(json.loads(sys.argv[1])['ticks']) <= 0)" \
+      "$status_json" 2>/dev/null; then
+    echo "sil.sh: the run never started ($status_json); nothing scored" >&2
+    return 1
+  fi
   if [[ ! -s $out/run.lcmlog ]]; then
     echo "sil.sh: the run wrote no log ($status_json)" >&2
     return 1
@@ -328,7 +343,7 @@ cmd_replay() {
 cmd_spy() {
   local url=""
   case "${1:-}" in
-    --url) url=${2:-} ;;
+    --url) url=${2:-}; "$PY" -m auvsil.bus check "$url" || exit 2 ;;
     "") url=$(new_url); echo "no bus given; opening an empty one: $url" ;;
     *) [[ -f $1/bus.url ]] || die "spy: $1 has no bus.url (not a run folder)"; url=$(cat "$1/bus.url") ;;
   esac
