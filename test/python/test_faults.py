@@ -71,4 +71,4 @@ def test_replayer_refuses_a_missing_log(tmp_path):
     res = subprocess.run([BIN / "auvsil_faults", "--log", tmp_path / "none.lcmlog"],
                          capture_output=True, text=True, timeout=10)
     assert res.returncode == 2
-    assert "cannot read" in res.stderr
+    assert "none.lcmlog: fault log does not exist" in res.stderr
