@@ -193,8 +193,11 @@ cmd_run() {
   trap on_signal INT TERM
   local wall_start
   wall_start=$(date +%s.%N)
-  local status_json clock_rc
+  local status_json clock_rc participants
   if [[ $host -eq 1 ]]; then
+    participants="plant,sonar,gnc"
+    [[ $no_cas -eq 1 ]] || participants+=",cas"
+    [[ -n $faults ]] && participants+=",faults"
     local host_args=(--scenario "$scenario" --log "$out/run.lcmlog" --max-time-s "$max_time" --summary "$out/clock.json")
     [[ $no_cas -eq 1 ]] && host_args+=(--no-cas)
     [[ -n $faults ]] && host_args+=(--faults "$faults")
@@ -214,7 +217,6 @@ cmd_run() {
     echo "$url" >"$out/bus.url"
     local nodes=(plant sonar gnc)
     [[ $no_cas -eq 0 ]] && nodes+=(cas)
-    local participants
     participants=$(IFS=,; echo "${nodes[*]}")
     if [[ $stock_logger -eq 1 ]]; then
       # Stock lcm-logger: not a lockstep participant, and liblcm drops its messages
@@ -282,7 +284,7 @@ except (ValueError, KeyError):
     return 1
   fi
   if ! "$PY" -m auvsil.report "$out/run.lcmlog" --scenario "$scenario" --wall-time-s "$wall_s" \
-      >"$out/metrics.json" 2>"$out/logs/report.log"; then
+      --participants "$participants" >"$out/metrics.json" 2>"$out/logs/report.log"; then
     echo "sil.sh: scoring failed: $(tail -n 3 "$out/logs/report.log")" >&2
     return 1
   fi
@@ -303,6 +305,11 @@ print(f"{m.get('scenario')}: {s.get('status')} ({s.get('reason')}); completed={m
       f"critical_violation={num('critical_violation_s', 0):.1f} s; "
       f"sim {num('sim_time_s', 0):.0f} s in {num('wall_time_s', 0):.1f} s "
       f"({num('rt_factor', 0):.1f}x); {sys.argv[3]}")
+if m.get("foreign_messages"):
+    kinds = "; ".join(f"{r}: " + ", ".join(f"{c} {n}" for c, n in sorted(per.items()))
+                      for r, per in sorted(m["foreign_message_kinds"].items()))
+    print(f"sil.sh: warning: {m['foreign_messages']} messages on the run's channels that no "
+          f"participant published ({kinds}): another process on the bus?", file=sys.stderr)
 EOF
   [[ $clock_rc -eq 0 ]] || { echo "sil.sh: the run did not finish normally: $status_json" >&2; return 1; }
   return 0

@@ -96,7 +96,9 @@ first contact) and ``first_contact_s``, ``min_clearance_t_s``,
 ``altitude_time_s`` (the time the two error metrics cover),
 ``altitude_error_max_m``, ``path_length_horizontal_m``, ``final_waypoint_index``,
 ``n_waypoints``, ``skipped_waypoints``, ``stop_reason``, ``log_events``,
-``log_truncated``, ``log_corrupt_bytes``, ``log_bad_messages``.
+``log_truncated``, ``log_corrupt_bytes``, ``log_bad_messages``, ``foreign_messages`` and
+``foreign_message_kinds`` (messages no participant of the run can have published,
+auvsil.provenance: ``{reason: {channel: count}}``).
 """
 
 from __future__ import annotations
@@ -107,6 +109,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import provenance
 from .logs import Log, read_log
 
 MODE_NAMES = {0: "disabled", 1: "transit", 2: "reflexive", 3: "depth_limit",
@@ -225,8 +228,10 @@ def _mode_ok(cas_t, cas_mode, t):
     return (k >= 0) & ((m == MODE_TRANSIT) | (m == MODE_DISABLED))
 
 
-def compute_metrics(log, scenario=None, wall_time_s: float | None = None) -> dict:
-    """Metrics of a run (see the module docstring). ``log``: a Log or a path."""
+def compute_metrics(log, scenario=None, wall_time_s: float | None = None,
+                    participants=None) -> dict:
+    """Metrics of a run (see the module docstring). ``log``: a Log or a path;
+    ``participants``: the run's lockstep participants, for ``foreign_messages``."""
     if not isinstance(log, Log):
         log = read_log(log)
     if scenario is not None and not hasattr(scenario, "cas"):
@@ -376,6 +381,9 @@ def compute_metrics(log, scenario=None, wall_time_s: float | None = None) -> dic
     m["log_truncated"] = bool(log.truncated)
     m["log_corrupt_bytes"] = int(log.corrupt_bytes)
     m["log_bad_messages"] = int(log.bad_messages)
+    found = provenance.foreign_messages(log, participants)
+    m["foreign_messages"] = provenance.total(found)
+    m["foreign_message_kinds"] = found
     return m
 
 

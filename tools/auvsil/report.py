@@ -100,7 +100,7 @@ figcaption {{ color: #444; }}
 
 
 def write_run_report(run_dir, log_path=None, scenario=None, wall_time_s=None,
-                     plots: bool = True) -> dict:
+                     plots: bool = True, participants=None) -> dict:
     """Write metrics.json, the plots and report.html into run_dir; returns the metrics.
 
     ``log_path`` defaults to run_dir/run.lcmlog; ``scenario`` is a path or a loaded
@@ -115,7 +115,7 @@ def write_run_report(run_dir, log_path=None, scenario=None, wall_time_s=None,
     if scenario is not None and not hasattr(scenario, "cas"):
         scenario = load_scenario(scenario)
     log = read_log(log_path)
-    m = compute_metrics(log, scenario, wall_time_s)
+    m = compute_metrics(log, scenario, wall_time_s, participants)
     run_dir.mkdir(parents=True, exist_ok=True)
     (run_dir / "metrics.json").write_text(to_json(m) + "\n")
     written = make_plots(log, run_dir, scenario) if plots else {}
@@ -144,13 +144,17 @@ def main(argv=None) -> int:
                     help="wall time of the run [s] (default: span of the log's receive times)")
     ap.add_argument("--out", help="also write metrics.json, the plots and report.html here")
     ap.add_argument("--no-plots", action="store_true", help="with --out: skip the plots")
+    ap.add_argument("--participants", help="the run's lockstep participants (plant,sonar,..): "
+                    "messages on channels of absent ones count as foreign_messages")
     a = ap.parse_args(argv)
+    parts = [p for p in a.participants.split(",") if p] if a.participants else None
     try:
         if a.out:
-            m = write_run_report(a.out, a.log, a.scenario, a.wall_time, plots=not a.no_plots)
+            m = write_run_report(a.out, a.log, a.scenario, a.wall_time, plots=not a.no_plots,
+                                 participants=parts)
         else:
             sc = load_scenario(a.scenario) if a.scenario else None
-            m = compute_metrics(read_log(a.log), sc, a.wall_time)
+            m = compute_metrics(read_log(a.log), sc, a.wall_time, parts)
     except (LogError, ScenarioError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
