@@ -10,10 +10,9 @@ import subprocess
 import time
 
 import lcm
-from conftest import BUILD, REPO
-
 from auvsil import logs, provenance
 from auvsil.logs import lcm_type, write_log
+from conftest import BUILD, REPO
 
 SIL = REPO / "tools" / "sil.sh"
 SMOKE = REPO / "config" / "scenarios" / "smoke_flat.yaml"
