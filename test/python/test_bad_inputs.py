@@ -368,6 +368,9 @@ def _join_negative_name():
 
 
 ROWS = [f"{'-150 ' * 19}-150"] * 20
+# a block 5 m below the surface round the waypoint (north 180, east 0)
+BLOCK = ["-150 " * 5 + "-5 -5 " + "-150 " * 12 + "-150" if r in (9, 10) else row
+         for r, row in enumerate(ROWS)]
 NAN_ROW = ROWS[:3] + [" ".join(["-150"] * 7 + ["NaN"] + ["-150"] * 12)] + ROWS[4:]
 TEXT_ROW = ROWS[:5] + [" ".join(["-150"] * 12 + ["deep"] + ["-150"] * 7)] + ROWS[6:]
 WP = "  - {north_m: 180.0, east_m: 0.0, altitude_m: 20.0}"
@@ -431,6 +434,9 @@ CASES = [
     ("scenario-start-outside-grid", scenario_case,
      {"yaml": [("east_m: 0.0, depth_m", "east_m: -900.0, depth_m")]}, "fail",
      ["scen.yaml", "key start:", "outside the bottom grid"]),
+    ("scenario-waypoint-inside-the-bottom", scenario_case,  # the CAS's case (thesis ch. 13,
+     {"grid": grid_text(rows=BLOCK)}, 0,                   # test_scenarios.py): it runs
+     ["bad_input: ended (max_time_s reached)"]),
     ("scenario-start-below-bottom", scenario_case,
      {"yaml": [("depth_m: 125", "depth_m: 160")]}, "fail",
      ["scen.yaml", "start.depth_m: 160 m puts the hull in the bottom"]),
@@ -585,8 +591,8 @@ def test_bad_input(tmp_path, case_id, runner, kwargs, rc, needles):
         assert res.rc == rc, res.out
     for n in needles:
         assert n in res.out, f"{n!r} not in:\n{res.out}"
-    if res.run_dir is not None:
-        assert not (res.run_dir / "metrics.json").exists(), "a run that never started is scored"
+    if res.run_dir is not None:  # scored exactly when the run started
+        assert (res.run_dir / "metrics.json").exists() == (rc == 0), res.out
     assert time.monotonic() - t0 < 60
 
 

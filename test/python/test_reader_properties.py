@@ -417,3 +417,72 @@ def test_random_scenario_files_are_scenario_errors(tmp_path, data):
 def test_parse_scenario_refuses_a_non_map_by_file():
     with pytest.raises(ScenarioError, match=r"x\.yaml: a scenario must be a YAML map"):
         parse_scenario([1, 2], "x.yaml")
+
+
+# ---- fault scripts --------------------------------------------------------------------
+
+FAULT_KEYS = ("t_s", "target", "kind", "value", "value2", "duration_s", "beams", "seed", "bogus")
+FAULT_VALUES = (
+    VALUES
+    | st.sampled_from(
+        [
+            "fls",
+            "fin_top",
+            "propeller",
+            "nav_position",
+            "channel:STATE_EST@cas",
+            "node:gnc",
+            "dropout",
+            "bias",
+            "stuck",
+            "silent",
+            "0-44",
+            "3-1",
+        ]
+    )
+    | st.floats(-10, 100)
+)
+
+
+PLAUSIBLE_FAULT = st.fixed_dictionaries(
+    {
+        "t_s": st.floats(0, 100),
+        "target": st.sampled_from(["fls", "vertical_altimeter", "propeller", "node:gnc"]),
+        "kind": st.sampled_from(["dropout", "bias", "silent", "stuck"]),
+    },
+    optional={"duration_s": st.floats(0, 50), "value": st.floats(-5, 5)},
+)
+FAULT_SPEC = PLAUSIBLE_FAULT | st.dictionaries(
+    st.sampled_from(FAULT_KEYS), FAULT_VALUES, max_size=6
+)
+ACCEPTED = []
+
+
+@FAST
+@given(faults=st.lists(FAULT_SPEC, max_size=3), seed=st.none() | VALUES)
+def test_damaged_fault_scripts_name_the_file_or_give_checked_faults(tmp_path, faults, seed):
+    from auvsil import faults as F
+
+    doc = {"faults": faults} if seed is None else {"faults": faults, "seed": seed}
+    try:
+        text = yaml.safe_dump(doc)
+    except yaml.YAMLError:
+        assume(False)
+    p = tmp_path / "script.yaml"
+    p.write_text(text)
+    try:
+        out = F.load_script(p)
+    except ValueError as e:
+        assert p.name in str(e), str(e)
+        return
+    assert len(out) == len(faults)
+    ACCEPTED.append(len(out))
+    for i, f in enumerate(out):
+        assert F.check_fault(f) == ""
+        assert all(math.isfinite(v) for v in (f.value, f.value2, f.duration_s))
+        assert f.start_utime >= 0 and f.target == faults[i]["target"]
+
+
+def test_the_fault_script_property_saw_accepted_scripts():
+    # runs after the property above (file order): both of its branches were taken
+    assert any(n > 0 for n in ACCEPTED)
