@@ -105,6 +105,9 @@ def path_case(tmp, what):
     if what == "grid-dir":
         (tmp / "bottom.asc").unlink()
         (tmp / "bottom.asc").mkdir()
+    elif what == "grid-fifo":
+        (tmp / "bottom.asc").unlink()
+        os.mkfifo(tmp / "bottom.asc")
     elif what == "grid-unreadable":
         (tmp / "bottom.asc").chmod(0)
     elif what == "scenario-dir":
@@ -404,6 +407,8 @@ CASES = [
      ["bottom.asc:8:", "absurd elevation"]),
     ("grid-directory", path_case, {"what": "grid-dir"}, "fail",
      ["bottom.asc", "grid file is a directory"]),
+    ("grid-fifo", path_case, {"what": "grid-fifo"}, "fail",  # reading it would block
+     ["bottom.asc", "grid file is not a regular file"]),
     pytest.param("grid-unreadable", path_case, {"what": "grid-unreadable"}, "fail",
                  ["bottom.asc", "cannot be read: Permission denied"],
                  marks=pytest.mark.skipif(ROOT, reason="root reads a chmod 000 file"),

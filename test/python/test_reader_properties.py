@@ -281,6 +281,24 @@ def test_grid_headers_out_of_range_are_refused_before_allocating(tmp_path, ncols
     assert (ncols, nrows, cell) == (2, 2, "10") and g.z.shape == (2, 2)
 
 
+@pytest.mark.timeout(20)
+def test_fifos_are_refused_not_read(tmp_path):
+    import os
+
+    from auvsil import faults
+
+    fifo = tmp_path / "fifo"
+    os.mkfifo(fifo)
+    with pytest.raises(GridError, match="not a regular file"):
+        read_asc(fifo)
+    with pytest.raises(ScenarioError, match="not a regular file"):
+        load_scenario(fifo)
+    with pytest.raises(logs.LogError, match="not a regular file"):
+        logs.read_log(fifo)
+    with pytest.raises(ValueError, match="not a regular file"):
+        faults.load_script(fifo)
+
+
 def test_binary_and_directory_grids_are_grid_errors(tmp_path):
     p = tmp_path / "bin.asc"
     p.write_bytes(b"ncols 2\nnrows 2\n\xff\xfe\x00")

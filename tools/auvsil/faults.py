@@ -461,6 +461,8 @@ def faults_from_script(doc, where: str = "", seed: int = 0, first_index: int = 0
 def load_script(path: str | Path, seed: int = 0, first_index: int = 0) -> list:
     """The checked fault_t of a YAML fault script file."""
     path = Path(path)
+    if path.exists() and not path.is_file():
+        raise ValueError(f"{path}: not a regular file")
     try:
         doc = yaml.safe_load(path.read_text())
     except OSError as e:

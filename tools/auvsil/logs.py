@@ -514,6 +514,8 @@ def read_log(path, channels=None) -> Log:
     try:
         if path.is_dir():
             raise LogError(f"{path}: is a directory, not a log file")
+        if path.exists() and not path.is_file():  # a FIFO or a device would block or never end
+            raise LogError(f"{path}: is not a regular file")
         raw = path.read_bytes()
     except OSError as e:
         raise LogError(f"{path}: cannot read: {e.strerror}") from e

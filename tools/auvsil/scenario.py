@@ -264,6 +264,8 @@ def load_scenario(path) -> Scenario:
     try:
         if path.is_dir():
             raise ScenarioError(f"{path}: scenario file is a directory, not a file")
+        if path.exists() and not path.is_file():
+            raise ScenarioError(f"{path}: scenario file is not a regular file")
         text = path.read_text()
     except OSError as e:
         raise ScenarioError(f"{path}: scenario file cannot be read: {e.strerror}") from e
@@ -481,6 +483,8 @@ def read_asc_file(path) -> AscData:
     try:
         if path.is_dir():
             raise GridError(f"{path}: grid file is a directory, not a file")
+        if path.exists() and not path.is_file():  # a FIFO or a device would block or never end
+            raise GridError(f"{path}: grid file is not a regular file")
         data = path.read_bytes()
     except OSError as e:
         raise GridError(f"{path}: grid cannot be read: {e.strerror}") from e
