@@ -306,6 +306,38 @@ def replay_case(tmp, which):
     return _replays["shared"]
 
 
+def sonar_pose_case(tmp):
+    """tools/sil.sh replay-into sonar from a log whose STATE_TRUTH goes NaN, infinite and
+    absurd for 0.3 s: the sonar answers the pings of those poses with STATUS_INVALID."""
+
+    def edit(ch, d):
+        if ch != "STATE_TRUTH":
+            return d
+        m = T("vehicle_state_t").decode(d)
+        k = (m.utime - 1_000_000) // 20000
+        if 0 <= k < 5:
+            m.north_m = float("nan")
+        elif 5 <= k < 10:
+            m.depth_m = float("inf")
+        elif 10 <= k < 15:
+            m.yaw_rad, m.pitch_rad = 1e300, float("-inf")
+        return m.encode()
+
+    res = run([SIL, "replay-into", "sonar", short_log(tmp, edit), "--out", tmp / "replay",
+               "--scenario", REPO / "config" / "scenarios" / "smoke_flat.yaml"], timeout=60)
+    from auvsil.logs import read_log
+
+    rng = read_log(tmp / "replay" / "run.lcmlog")["SONAR_RANGES"]
+    statuses = set()
+    for i in range(len(rng)):
+        if 1_100_000 <= rng.utime[i] <= 1_300_000:
+            m = rng.message(i)
+            statuses |= {m.vertical_altimeter_status, m.forward_altimeter_status,
+                         m.sss_port_status, m.sss_starboard_status, *m.fls_status}
+    return Outcome(res.returncode, res.stdout + res.stderr
+                   + f"\nstatuses at the non-finite poses: {sorted(statuses)}\n")
+
+
 def _cut(frac):
     return lambda raw: raw[:int(len(raw) * frac) + 5]
 
@@ -569,6 +601,8 @@ CASES = [
      {"process": "clock", "channel": "SIM_JOIN", "payload": _join_negative_name(),
       "control": True}, 1, ["damaged SIM_JOIN message dropped", "SIM_JOIN: 3 damaged messages",
                             "no SIM_JOIN from a"]),
+    ("msg-nan-pose", sonar_pose_case, {}, 1,
+     ["statuses at the non-finite poses: [-1]", "SONAR_RANGES            31        31        28"]),
     ("msg-nan-command", replay_case, {"which": "actuator"}, 1,
      ["rejected ACTUATOR_CMD", "= nan outside", "10 rejected commands"]),
     ("msg-enum-and-nan-faults", replay_case, {"which": "faults"}, 1,
