@@ -129,9 +129,13 @@ def config_case(tmp, file, old, new):
     for sub in ("vehicle", "sensors", "gnc", "cas"):
         shutil.copytree(REPO / "config" / sub, cfg / sub)
     p = cfg / file
-    text = p.read_text()
-    assert old in text, old
-    p.write_text(text.replace(old, new, 1))
+    if old is None:  # the file is a directory
+        p.unlink()
+        p.mkdir()
+    else:
+        text = p.read_text()
+        assert old in text, old
+        p.write_text(text.replace(old, new, 1))
     return sil_run(tmp, write_case(tmp), env={**ENV, "AUVSIL_CONFIG_DIR": str(cfg)})
 
 
@@ -506,6 +510,11 @@ CASES = [
     ("config-gnc-broken-yaml", config_case,
      {"file": "gnc/gnc.yaml", "old": "guidance:", "new": "guidance: [\n"}, "fail",
      ["gnc.yaml", "line"]),
+    ("config-gnc-list-as-key", config_case,
+     {"file": "gnc/gnc.yaml", "old": "rate_hz: 50", "new": "? [a, b]\n: 1\nrate_hz: 50"}, "fail",
+     ["gnc.yaml: top level: a key must be a plain word"]),
+    ("config-gnc-directory", config_case, {"file": "gnc/gnc.yaml", "old": None, "new": None},
+     "fail", ["gnc.yaml: YAML file is a directory, not a file"]),
     # fault scripts (python -m auvsil.faults)
     ("fault-script-unknown-target", fault_script_case,
      {"script": "faults:\n  - {t_s: 5, target: sonar_x, kind: dropout}\n"}, 2,
