@@ -30,7 +30,8 @@ set -uo pipefail
 
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 PRESET=${AUVSIL_PRESET:-release}
-BIN="$ROOT/build/$PRESET/bin"
+# The binaries: $AUVSIL_BUILD_DIR/bin when set (tools/test.sh sets it), else the preset's.
+BIN="${AUVSIL_BUILD_DIR:-$ROOT/build/$PRESET}/bin"
 PY="$ROOT/.venv/bin/python"
 # The lcm wheel's real executables (the .venv/bin entries are Python wrappers that
 # do not pass signals on, so a logger behind one would never flush and exit).
@@ -192,8 +193,11 @@ cmd_run() {
   trap on_signal INT TERM
   local wall_start
   wall_start=$(date +%s.%N)
-  local status_json clock_rc
+  local status_json clock_rc participants
   if [[ $host -eq 1 ]]; then
+    participants="plant,sonar,gnc"
+    [[ $no_cas -eq 1 ]] || participants+=",cas"
+    [[ -n $faults ]] && participants+=",faults"
     local host_args=(--scenario "$scenario" --log "$out/run.lcmlog" --max-time-s "$max_time" --summary "$out/clock.json")
     [[ $no_cas -eq 1 ]] && host_args+=(--no-cas)
     [[ -n $faults ]] && host_args+=(--faults "$faults")
@@ -202,13 +206,17 @@ cmd_run() {
     wait "$CLOCK_PID"
     clock_rc=$?
     CLOCK_PID=""
+    if [[ $clock_rc -ne 0 && $clock_rc -ne 1 ]]; then
+      # 2: refused its arguments or configuration; anything else: it died
+      echo "sil.sh: auvsil_host exited with code $clock_rc; see $out/logs/host.log" >&2
+      tail -n 5 "$out/logs/host.log" >&2
+    fi
   else
     local url
     url=$(new_url)
     echo "$url" >"$out/bus.url"
     local nodes=(plant sonar gnc)
     [[ $no_cas -eq 0 ]] && nodes+=(cas)
-    local participants
     participants=$(IFS=,; echo "${nodes[*]}")
     if [[ $stock_logger -eq 1 ]]; then
       # Stock lcm-logger: not a lockstep participant, and liblcm drops its messages
@@ -247,7 +255,10 @@ cmd_run() {
     dead=$DEAD
     stop_all
     if [[ -n $dead ]]; then
-      echo "{\"status\": \"failed\", \"reason\": \"$dead\"}" >"$out/clock.json"
+      local ticks  # how far the clock master got
+      ticks=$("$PY" -c "import json, sys; print(int(json.load(open(sys.argv[1]))['ticks']))" \
+        "$out/clock.json" 2>/dev/null) || ticks=0
+      echo "{\"status\": \"failed\", \"reason\": \"$dead\", \"ticks\": $ticks}" >"$out/clock.json"
       clock_rc=1
     fi
   fi
@@ -262,12 +273,18 @@ try:
 except (ValueError, KeyError):
     print(round(float(sys.argv[3]) - float(sys.argv[2]), 3))" "$status_json" "$wall_start" "$(date +%s.%N)")
 
+  # A run that never published tick 0 is not scored: no metrics.json.
+  if ! "$PY" -c "import json, sys; sys.exit(int(json.loads(sys.argv[1])['ticks']) <= 0)" \
+      "$status_json" 2>/dev/null; then
+    echo "sil.sh: the run never started ($status_json); nothing scored" >&2
+    return 1
+  fi
   if [[ ! -s $out/run.lcmlog ]]; then
     echo "sil.sh: the run wrote no log ($status_json)" >&2
     return 1
   fi
   if ! "$PY" -m auvsil.report "$out/run.lcmlog" --scenario "$scenario" --wall-time-s "$wall_s" \
-      >"$out/metrics.json" 2>"$out/logs/report.log"; then
+      --participants "$participants" >"$out/metrics.json" 2>"$out/logs/report.log"; then
     echo "sil.sh: scoring failed: $(tail -n 3 "$out/logs/report.log")" >&2
     return 1
   fi
@@ -288,6 +305,11 @@ print(f"{m.get('scenario')}: {s.get('status')} ({s.get('reason')}); completed={m
       f"critical_violation={num('critical_violation_s', 0):.1f} s; "
       f"sim {num('sim_time_s', 0):.0f} s in {num('wall_time_s', 0):.1f} s "
       f"({num('rt_factor', 0):.1f}x); {sys.argv[3]}")
+if m.get("foreign_messages"):
+    kinds = "; ".join(f"{r}: " + ", ".join(f"{c} {n}" for c, n in sorted(per.items()))
+                      for r, per in sorted(m["foreign_message_kinds"].items()))
+    print(f"sil.sh: warning: {m['foreign_messages']} messages on the run's channels that no "
+          f"participant published ({kinds}): another process on the bus?", file=sys.stderr)
 EOF
   [[ $clock_rc -eq 0 ]] || { echo "sil.sh: the run did not finish normally: $status_json" >&2; return 1; }
   return 0
@@ -328,7 +350,7 @@ cmd_replay() {
 cmd_spy() {
   local url=""
   case "${1:-}" in
-    --url) url=${2:-} ;;
+    --url) url=${2:-}; "$PY" -m auvsil.bus check "$url" || exit 2 ;;
     "") url=$(new_url); echo "no bus given; opening an empty one: $url" ;;
     *) [[ -f $1/bus.url ]] || die "spy: $1 has no bus.url (not a run folder)"; url=$(cat "$1/bus.url") ;;
   esac
