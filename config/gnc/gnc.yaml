@@ -65,7 +65,15 @@ bottom_follower:          # thesis ch. 7
   vertical_altimeter_mount_m: [0.5, 0.375]
   forward_altimeter_mount_m: [1.5, 0.30]
   fls_mount_m: [2.2, 0.1]
-  derivative_filter_s: 0.5
+  derivative_filter_s: 0.5  # h' by approximate differentiation when the tracker is off
+  # Altitude tracker: a steady-state alpha-beta filter on h and h' for an altimeter of range
+  # noise sigma_m + fraction x h (the FLS-class level, the worst the campaigns use) and an
+  # altitude rate changing by this much per s^2 (0 noise = off, the thesis); a residual
+  # beyond tracker_gate_sigmas x the noise is a real step (a cliff edge).
+  altitude_noise_sigma_m: 0.1
+  altitude_noise_fraction: 0.005
+  altitude_accel_sigma_mps2: 0.5
+  tracker_gate_sigmas: 6.0
   blind_timeout_s: 2.0
   no_return_dive_deg: 20.0  # steepest dive while the vertical altimeter sees nothing in range
   # Pole placement on eq. 7.1.7: one outer pole 8x slower than the pitch loop (7.1), the

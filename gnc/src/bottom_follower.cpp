@@ -117,10 +117,20 @@ VerticalOutput vertical_pitch_ref(const VerticalRequest& req, const NavState& s,
   return o;
 }
 
+AlphaBeta altitude_tracker_gains(double noise_sigma_m, double accel_sigma_mps2, double dt_s) {
+  if (!(noise_sigma_m > 0.0) || !(dt_s > 0.0)) return {};
+  const double lambda = accel_sigma_mps2 * dt_s * dt_s / noise_sigma_m;
+  const double r = (4.0 + lambda - std::sqrt(8.0 * lambda + lambda * lambda)) / 4.0;
+  const double alpha = 1.0 - r * r;
+  return {alpha, 2.0 * (2.0 - alpha) - 4.0 * std::sqrt(1.0 - alpha)};
+}
+
 BottomFollower::BottomFollower(const BottomFollowerConfig& cfg, const OuterLoopGains& gains)
     : cfg_(cfg), g_(gains) {
   if (!(cfg_.derivative_filter_s >= 0.0) || !(cfg_.pitch_limit_rad > 0.0) ||
-      !(cfg_.blind_timeout_s > 0.0) || !(cfg_.min_speed_mps > 0.0))
+      !(cfg_.blind_timeout_s > 0.0) || !(cfg_.min_speed_mps > 0.0) ||
+      !(cfg_.altitude_noise_sigma_m >= 0.0) || !(cfg_.altitude_noise_fraction >= 0.0) ||
+      !(cfg_.altitude_accel_sigma_mps2 > 0.0) || !(cfg_.tracker_gate_sigmas > 0.0))
     throw std::invalid_argument("bottom follower: bad configuration");
 }
 
@@ -128,10 +138,13 @@ void BottomFollower::measure(const AltimeterReading& r, const NavState& s) {
   if (!std::isfinite(r.t_s) || !std::isfinite(s.pitch_rad)) return;
   double hv = 0.0;
   bool have = false;
-  no_return_ = false;
+  // A sample without a measurement (a dropout) keeps what the last one said, "no return"
+  // included: dropping the no-return dive limit for one ping would step the pitch
+  // reference by 40 deg.
   if (r.vertical_valid && std::isfinite(r.vertical_m) && r.vertical_m >= 0.0) {
     hv = r.vertical_m;
     have = true;
+    no_return_ = false;
   } else if (r.vertical_no_return && std::isfinite(r.max_range_m) && r.max_range_m > 0.0) {
     hv = r.max_range_m;  // at least this far
     have = true;
@@ -140,17 +153,38 @@ void BottomFollower::measure(const AltimeterReading& r, const NavState& s) {
   if (have) {
     // eq. 7.1.1, from the body origin (the altimeter sits vertical_mount_z_m below it)
     const double h = (hv + cfg_.vertical_mount_z_m) * std::cos(s.pitch_rad);
-    if (have_h_) {
-      const double dt = r.t_s - t_last_h_;
-      if (dt > 1e-6) {
-        const double raw = (h - h_) / dt;
-        const double a = dt / (cfg_.derivative_filter_s + dt);
-        hdot_ += a * (raw - hdot_);
+    const double dt = r.t_s - t_last_h_;
+    // The tracker restarts after a gap, on a switch to or from "no return", and at a step.
+    const bool track = cfg_.altitude_noise_sigma_m > 0.0 && have_h_ && dt <= cfg_.blind_timeout_s &&
+                       no_return_ == last_no_return_;
+    if (track && dt > 1e-6) {
+      const double h_pred = h_ + hdot_ * dt;
+      const double residual = h - h_pred;
+      const double sigma = cfg_.altitude_noise_sigma_m + cfg_.altitude_noise_fraction * h_pred;
+      if (std::abs(residual) > cfg_.tracker_gate_sigmas * sigma) {
+        hdot_ = 0.0;  // a real step: start again from it
+        h_ = h;
+      } else {
+        const AlphaBeta k = altitude_tracker_gains(sigma, cfg_.altitude_accel_sigma_mps2, dt);
+        h_ = h_pred + k.alpha * residual;
+        hdot_ += k.beta / dt * residual;
       }
+    } else if (cfg_.altitude_noise_sigma_m > 0.0) {
+      if (!track) hdot_ = 0.0;
+      h_ = h;
     } else {
-      hdot_ = 0.0;
+      if (have_h_) {
+        if (dt > 1e-6) {
+          const double raw = (h - h_) / dt;
+          const double a = dt / (cfg_.derivative_filter_s + dt);
+          hdot_ += a * (raw - hdot_);
+        }
+      } else {
+        hdot_ = 0.0;
+      }
+      h_ = h;
     }
-    h_ = h;
+    last_no_return_ = no_return_;
     t_last_h_ = r.t_s;
     t_valid_ = r.t_s;
     have_h_ = true;

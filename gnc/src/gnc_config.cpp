@@ -111,13 +111,18 @@ GncConfig parse_gnc_config(const config::Node& root) {
     n->only_keys({"use_forward_altimeter", "use_fls", "forward_altimeter_depression_deg",
                   "derivative_filter_s", "blind_timeout_s", "no_return_dive_deg", "slowdown",
                   "keep_pitch_poles", "zeta", "third_pole_factor", "vertical_altimeter_mount_m",
-                  "forward_altimeter_mount_m", "fls_mount_m"});
+                  "forward_altimeter_mount_m", "fls_mount_m", "altitude_noise_sigma_m",
+                  "altitude_noise_fraction", "altitude_accel_sigma_mps2", "tracker_gate_sigmas"});
     b.use_forward_altimeter = n->boolean_or("use_forward_altimeter", true);
     b.use_fls = n->boolean_or("use_fls", true);
     b.forward_altimeter_depression_rad =
         n->number_or("forward_altimeter_depression_deg", 45.0, 5.0, 85.0) * kDeg;
     b.derivative_filter_s = n->number_or("derivative_filter_s", 0.5, 0.0, 10.0);
     b.blind_timeout_s = n->number_or("blind_timeout_s", 2.0, 0.1, 60.0);
+    b.altitude_noise_sigma_m = n->number_or("altitude_noise_sigma_m", 0.0, 0.0, 10.0);
+    b.altitude_noise_fraction = n->number_or("altitude_noise_fraction", 0.0, 0.0, 0.5);
+    b.altitude_accel_sigma_mps2 = n->number_or("altitude_accel_sigma_mps2", 0.5, 1e-3, 100.0);
+    b.tracker_gate_sigmas = n->number_or("tracker_gate_sigmas", 6.0, 1.0, 100.0);
     auto mount = [&](const char* key, double& x, double& z) {
       if (!n->has(key)) return;
       const auto v = n->numbers(key, 2, -10.0, 10.0);

@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <random>
 
 #include <gtest/gtest.h>
 #include <Eigen/Eigenvalues>
@@ -650,4 +651,85 @@ TEST(Navigation, FaultsJumpDriftBiasAndFreezeOverTheirWindows) {
   EXPECT_TRUE(frozen);
   held.north_m += 0.01;
   EXPECT_FALSE(det.update(8.2, held));
+}
+
+// ---------------------------------------------------------------- bottom follower on noisy ranges
+TEST(AltitudeTracker, KalataGainsAndLimits) {
+  // lambda = 0.5 * 0.01 / 0.2 = 0.025: alpha ~ 0.20, beta ~ 0.022.
+  const AlphaBeta k = altitude_tracker_gains(0.2, 0.5, 0.1);
+  EXPECT_NEAR(k.alpha, 0.200, 0.002);
+  EXPECT_NEAR(k.beta, 0.0223, 0.0005);
+  EXPECT_NEAR(k.beta, 2 * (2 - k.alpha) - 4 * std::sqrt(1 - k.alpha), 1e-12);  // Kalata
+  // Less noise: the tracker trusts the measurement more; no noise: h raw.
+  EXPECT_GT(altitude_tracker_gains(0.02, 0.5, 0.1).alpha, k.alpha);
+  EXPECT_EQ(altitude_tracker_gains(0.0, 0.5, 0.1).alpha, 1.0);
+}
+
+namespace {
+// Altitude rate estimates over a descent at 0.5 m/s with seeded range noise of sigma 0.2 m.
+std::vector<double> rate_estimates(const BottomFollowerConfig& cfg, double step_at_s = -1.0) {
+  BottomFollower bf(cfg, test_gains());
+  NavState s;
+  s.u_mps = 2;
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> gauss(0.0, 0.2);
+  std::vector<double> rates;
+  for (int k = 0; k < 600; ++k) {
+    const double t = 0.1 * k;
+    double h = 40.0 - 0.5 * t + gauss(rng);
+    if (step_at_s >= 0 && t >= step_at_s) h -= 15.0;  // over a cliff edge: 15 m less
+    AltimeterReading r = reading(h, -1);
+    r.t_s = t;
+    bf.measure(r, s);
+    rates.push_back(bf.altitude_rate_mps());
+  }
+  return rates;
+}
+double rms_error(const std::vector<double>& v, size_t from, double truth) {
+  double s = 0.0;
+  for (size_t i = from; i < v.size(); ++i) s += (v[i] - truth) * (v[i] - truth);
+  return std::sqrt(s / static_cast<double>(v.size() - from));
+}
+}  // namespace
+
+TEST(AltitudeTracker, RateNoiseFallsFivefoldAndACliffRestartsIt) {
+  BottomFollowerConfig thesis, tracked;
+  tracked.altitude_noise_sigma_m = 0.2;
+  const double raw = rms_error(rate_estimates(thesis), 100, -0.5);
+  const double filt = rms_error(rate_estimates(tracked), 100, -0.5);
+  // Seen: 0.34 m/s by differentiation (derivative_filter_s 0.5), 0.07 m/s tracked.
+  EXPECT_GT(raw, 0.25);
+  EXPECT_LT(filt, 0.1);
+  EXPECT_LT(filt, 0.3 * raw);
+  // A 15 m step is not smoothed into a fast fall: the tracker restarts on it.
+  const std::vector<double> cliff = rate_estimates(tracked, 30.0);
+  for (size_t i = 300; i < 320; ++i) EXPECT_GT(cliff[i], -2.0) << i;
+  double late = 0.0;
+  for (size_t i = 400; i < cliff.size(); ++i)
+    late += cliff[i] / static_cast<double>(cliff.size() - 400);
+  EXPECT_NEAR(late, -0.5, 0.1);  // and tracks the descent again
+}
+
+TEST(BottomFollower, ADropoutKeepsTheNoReturnDiveLimit) {
+  BottomFollower bf(BottomFollowerConfig{}, test_gains());
+  NavState s;
+  s.u_mps = 2;
+  AltimeterReading none;
+  none.vertical_no_return = true;
+  none.max_range_m = 50.0;
+  none.t_s = 0.0;
+  bf.measure(none, s);
+  ASSERT_TRUE(bf.no_return());
+  const double limited = bf.pitch_ref(s, 20.0, 0.0);
+  EXPECT_NEAR(limited, -20 * kDeg, 1e-9);  // no_return_dive_deg
+  AltimeterReading dropout;                // neither an echo nor "no echo": invalid
+  dropout.t_s = 0.1;
+  bf.measure(dropout, s);
+  EXPECT_TRUE(bf.no_return());
+  EXPECT_NEAR(bf.pitch_ref(s, 20.0, 0.1), limited, 1e-9);
+  // An echo ends it.
+  AltimeterReading echo = reading(45.0, -1);
+  echo.t_s = 0.2;
+  bf.measure(echo, s);
+  EXPECT_FALSE(bf.no_return());
 }

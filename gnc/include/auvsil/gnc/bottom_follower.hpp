@@ -96,6 +96,15 @@ struct BottomFollowerConfig {
   bool use_fls = true;
   double forward_altimeter_depression_rad = 45.0 * 3.14159265358979323846 / 180.0;  // table 4.1
   double derivative_filter_s = 0.5;  // approximate differentiation time constant of h
+  // Altitude tracker (not in the thesis, whose altimeter is noise-free): a steady-state
+  // alpha-beta filter on h and h' (altitude_tracker_gains) for an altimeter of this range
+  // noise (sigma_m + sigma_fraction x h) and an altitude rate that changes by this much per
+  // second squared [m/s^2]; 0 noise = off (h raw, h' by derivative_filter_s). A residual
+  // beyond tracker_gate_sigmas x the noise is a real step (a cliff edge): it restarts there.
+  double altitude_noise_sigma_m = 0.0;
+  double altitude_noise_fraction = 0.0;
+  double altitude_accel_sigma_mps2 = 0.5;
+  double tracker_gate_sigmas = 6.0;
   double pitch_limit_rad = 60.0 * 3.14159265358979323846 / 180.0;
   double blind_timeout_s = 2.0;  // no valid altitude this long: command level flight
   // Steepest dive while the vertical altimeter sees nothing within range (the
@@ -116,6 +125,13 @@ double relative_bottom_angle(double vertical_m, double range_m, double depressio
 // Same with the two sonars at different mount points (x forward, z down, body frame).
 double relative_bottom_angle(double vertical_m, double vx_m, double vz_m, double range_m,
                              double depression_rad, double fx_m, double fz_m);
+
+// Steady-state alpha-beta gains for a constant-rate model sampled every dt_s (Kalata's
+// tracking index lambda = accel_sigma dt^2 / noise_sigma).
+struct AlphaBeta {
+  double alpha = 1.0, beta = 0.0;
+};
+AlphaBeta altitude_tracker_gains(double noise_sigma_m, double accel_sigma_mps2, double dt_s);
 
 class BottomFollower {
  public:
@@ -142,6 +158,7 @@ class BottomFollower {
   OuterLoopGains g_;
   bool have_h_ = false;
   double h_ = 0.0, hdot_ = 0.0, t_last_h_ = 0.0, t_valid_ = -1e9;
+  bool last_no_return_ = false;
   double ff_ = 0.0, theta_rel_meas_ = 0.0;
   bool ff_valid_ = false;
   bool no_return_ = false;
