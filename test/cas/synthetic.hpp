@@ -2,12 +2,15 @@
 // given as a predicate solid(north, east, depth), with the vehicle pose as the plant has it.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <numbers>
 
 #include <Eigen/Core>
 
+#include "auvsil/cas/reflexive.hpp"
 #include "auvsil/cas/types.hpp"
 #include "auvsil/math/rotation.hpp"
 
@@ -112,5 +115,58 @@ inline VehicleState level_state(double depth_m, double yaw_rad = 0.0) {
   s.u_mps = 2.05;
   return s;
 }
+
+// A long leg due north (the vehicle on it, LOS a hair to starboard), waypoint 1 of 3.
+inline GuidanceInput north_leg() {
+  GuidanceInput g;
+  g.waypoint_index = 1;
+  g.n_waypoints = 3;
+  g.leg_start_north_m = -1000;
+  g.leg_end_north_m = 1000;
+  g.along_track_m = 1000;
+  g.yaw_ref_rad = 0.02;
+  g.pitch_ref_rad = 0.0;
+  g.altitude_ref_m = 20;
+  g.altitude_m = 20;
+  g.speed_ref_mps = 2.05;
+  return g;
+}
+
+inline int64_t us(double t) {
+  return static_cast<int64_t>(std::llround(t * 1e6));
+}
+
+// Inputs as the node hands them over, live: stamped just before the step (STATE_EST at
+// 50 Hz, GUIDANCE at 10 Hz) and the state moving by a micrometre a second, so the input
+// watchdogs (health.hpp) see them healthy while the test's geometry stays put.
+inline VehicleState live(VehicleState s, double t) {
+  s.utime_us = us(t) - 20'000;
+  s.north_m += 1e-6 * t;
+  return s;
+}
+inline GuidanceInput live(GuidanceInput g, double t) {
+  g.utime_us = us(t) - 100'000;
+  return g;
+}
+
+// Kinematic vehicle: yaw rate limited to 0.095 rad/s towards the reference, pitch first
+// order (2 s) towards the reference, surge 2.05 m/s; depth from pitch.
+struct Kinematic {
+  VehicleState s;
+  double yaw_unwrapped = 0.0;
+  void step(const ReflexiveCommand& c, double dt) {
+    const double err = c.yaw_ref_rad - yaw_unwrapped;
+    const double r = std::clamp(0.5 * err, -0.095, 0.095);
+    yaw_unwrapped += r * dt;
+    s.yaw_rad = math::wrap_pi(yaw_unwrapped);
+    double pref = c.pitch_ref_rad;
+    if (c.vertical == Vertical::kDepth)
+      pref = std::clamp(0.05 * (s.depth_m - c.depth_ref_m), -0.5, 0.5);
+    s.pitch_rad += (pref - s.pitch_rad) * dt / 2.0;
+    s.north_m += s.u_mps * std::cos(s.pitch_rad) * std::cos(s.yaw_rad) * dt;
+    s.east_m += s.u_mps * std::cos(s.pitch_rad) * std::sin(s.yaw_rad) * dt;
+    s.depth_m -= s.u_mps * std::sin(s.pitch_rad) * dt;
+  }
+};
 
 }  // namespace auvsil::cas::test

@@ -13,36 +13,10 @@ namespace {
 using test::kDeg;
 
 GuidanceInput leg() {
-  GuidanceInput g;
-  g.waypoint_index = 1;
-  g.n_waypoints = 3;
-  g.leg_start_north_m = -1000;
-  g.leg_end_north_m = 1000;
-  g.along_track_m = 1000;
-  g.yaw_ref_rad = 0.02;
-  g.pitch_ref_rad = 0.0;
-  g.altitude_ref_m = 20;
-  g.altitude_m = 20;
-  g.speed_ref_mps = 2.05;
-  return g;
+  return test::north_leg();
 }
-
-int64_t us(double t) {
-  return static_cast<int64_t>(std::llround(t * 1e6));
-}
-
-// Inputs as the node hands them over, live: stamped just before the step (STATE_EST at
-// 50 Hz, GUIDANCE at 10 Hz) and the state moving by a micrometre a second, so the input
-// watchdogs (health.hpp) see them healthy while the test's geometry stays put.
-VehicleState live(VehicleState s, double t) {
-  s.utime_us = us(t) - 20'000;
-  s.north_m += 1e-6 * t;
-  return s;
-}
-GuidanceInput live(GuidanceInput g, double t) {
-  g.utime_us = us(t) - 100'000;
-  return g;
-}
+using test::live;
+using test::us;
 
 // Steps the CAS at 10 Hz for duration_s with a frame maker; returns the last output.
 template <class F>

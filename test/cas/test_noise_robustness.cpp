@@ -211,30 +211,9 @@ TEST(PitchRateTrigger, FittedGradientHoldsTheDistanceOnNoisyRanges) {
 
 // ---- trigger persistence and the averaged side choice (CollisionAvoidance) -----------------
 
-GuidanceInput north_leg() {
-  GuidanceInput g;
-  g.waypoint_index = 1;
-  g.n_waypoints = 3;
-  g.leg_start_north_m = -1000;
-  g.leg_end_north_m = 1000;
-  g.along_track_m = 1000;
-  g.altitude_ref_m = 20;
-  g.altitude_m = 20;
-  g.speed_ref_mps = 2.05;
-  return g;
-}
-int64_t us(double t) {
-  return static_cast<int64_t>(std::llround(t * 1e6));
-}
-VehicleState live(VehicleState s, double t) {
-  s.utime_us = us(t) - 20'000;
-  s.north_m += 1e-6 * t;
-  return s;
-}
-GuidanceInput live(GuidanceInput g, double t) {
-  g.utime_us = us(t) - 100'000;
-  return g;
-}
+using test::live;
+using test::north_leg;
+using test::us;
 
 TEST(CasNoise, PredictiveTriggersMustHoldOverConsecutiveFrames) {
   test::SyntheticSonar sonar;
@@ -314,22 +293,7 @@ TEST(CasNoise, BreachMarginFiresBeforeTheCriticalDistance) {
 
 // ---- the manoeuvre against terrain on its way back ---------------------------------------
 
-struct Kinematic {
-  VehicleState s;
-  double yaw_unwrapped = 0.0;
-  void step(const ReflexiveCommand& c, double dt) {
-    const double r = std::clamp(0.5 * (c.yaw_ref_rad - yaw_unwrapped), -0.095, 0.095);
-    yaw_unwrapped += r * dt;
-    s.yaw_rad = math::wrap_pi(yaw_unwrapped);
-    double pref = c.pitch_ref_rad;
-    if (c.vertical == Vertical::kDepth)
-      pref = std::clamp(0.05 * (s.depth_m - c.depth_ref_m), -0.5, 0.5);
-    s.pitch_rad += (pref - s.pitch_rad) * dt / 2.0;
-    s.north_m += s.u_mps * std::cos(s.pitch_rad) * std::cos(s.yaw_rad) * dt;
-    s.east_m += s.u_mps * std::cos(s.pitch_rad) * std::sin(s.yaw_rad) * dt;
-    s.depth_m -= s.u_mps * std::sin(s.pitch_rad) * dt;
-  }
-};
+using test::Kinematic;
 
 struct BackRun {
   double back_at_turnback_m = -1.0;

@@ -179,25 +179,7 @@ TEST(SideChoice, LargerSideScanStarboardWhenEqual) {
   EXPECT_EQ(choose_side(preprocess_sonar(f, s, 50'000, p), 0.5), Side::kStarboard);
 }
 
-// Kinematic vehicle: yaw rate limited to 0.095 rad/s towards the reference, pitch first
-// order (2 s) towards the reference, surge 2.05 m/s; depth from pitch.
-struct Kinematic {
-  VehicleState s;
-  double yaw_unwrapped = 0.0;
-  void step(const ReflexiveCommand& c, double dt) {
-    const double err = c.yaw_ref_rad - yaw_unwrapped;
-    const double r = std::clamp(0.5 * err, -0.095, 0.095);
-    yaw_unwrapped += r * dt;
-    s.yaw_rad = math::wrap_pi(yaw_unwrapped);
-    double pref = c.pitch_ref_rad;
-    if (c.vertical == Vertical::kDepth)
-      pref = std::clamp(0.05 * (s.depth_m - c.depth_ref_m), -0.5, 0.5);
-    s.pitch_rad += (pref - s.pitch_rad) * dt / 2.0;
-    s.north_m += s.u_mps * std::cos(s.pitch_rad) * std::cos(s.yaw_rad) * dt;
-    s.east_m += s.u_mps * std::cos(s.pitch_rad) * std::sin(s.yaw_rad) * dt;
-    s.depth_m -= s.u_mps * std::sin(s.pitch_rad) * dt;
-  }
-};
+using test::Kinematic;
 
 GuidanceInput north_leg(const VehicleState& s) {
   GuidanceInput g;

@@ -75,9 +75,10 @@ faults_injected
     Number of faults on ``FAULTS`` (each published once by the replayer), and
     ``faults``: each one's ``t_s`` (start), ``target``, ``kind``, ``value``,
     ``value2`` and ``duration_s``.
-sonar_faulted_returns, sonar_noise_dropouts
-    Sums of ``SONAR_TRUTH.faulted_returns`` / ``noise_dropouts``: sonar returns
-    changed by injected faults, and lost to the sensor model.
+sonar_faulted_returns, sonar_noise_dropouts, sonar_spurious_echoes
+    Sums of ``SONAR_TRUTH.faulted_returns`` / ``noise_dropouts`` /
+    ``spurious_echoes``: sonar returns changed by injected faults, lost to the
+    sensor model, and replaced by its ghost echoes.
 cas_input_faults_s
     Seconds each input fault was seen by the CAS's watchdogs (held
     ``CAS_STATUS.input_faults``, a comma list): state_lost, nav_frozen,
@@ -414,6 +415,7 @@ def _fault_metrics(log: Log, t_end: float, s_t, s) -> dict:
     tr = log.get("SONAR_TRUTH")
     m["sonar_faulted_returns"] = int(np.sum(tr["faulted_returns"])) if len(tr) else 0
     m["sonar_noise_dropouts"] = int(np.sum(tr["noise_dropouts"])) if len(tr) else 0
+    m["sonar_spurious_echoes"] = int(np.sum(tr["spurious_echoes"])) if len(tr) else 0
     input_s = dict.fromkeys(INPUT_FAULTS, 0.0)
     reaction_s = dict.fromkeys(REACTIONS, 0.0)
     reactions = []

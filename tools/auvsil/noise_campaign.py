@@ -2,7 +2,7 @@
 counted strictly (completed, no contact, never inside the critical distance).
 
     python -m auvsil.noise_campaign [--level fls|mild|realistic|config] [--seeds N]
-                                    [--first-seed K]
+                                    [--first-seed K] [--from DIR]
                                     [--scenarios a,b] [--workers 2] [--out DIR]
                                     [--table FILE]
 
@@ -56,7 +56,6 @@ def strict(run: dict) -> bool:
 def campaign(level="fls", seeds=10, first_seed=1, scenarios=THESIS, workers=2, out=None):
     out = Path(out or tempfile.mkdtemp(prefix="noise_campaign_")).absolute()
     out.mkdir(parents=True, exist_ok=True)
-    rows = []
     for name in scenarios:
         spec = {"name": f"noise_{level}_{name}",
                 "scenario": str(REPO / "config" / "scenarios" / f"{name}.yaml"),
@@ -65,7 +64,14 @@ def campaign(level="fls", seeds=10, first_seed=1, scenarios=THESIS, workers=2, o
         path = out / f"{name}.yaml"
         path.write_text(yaml.safe_dump(spec, sort_keys=False))
         run_sweep(path, out=out / name, workers=workers, progress=False)
-        runs = json.loads((out / name / "summary.json").read_text())["runs"]
+    return rows_from(out, scenarios)
+
+
+def rows_from(out, scenarios=THESIS) -> list[dict]:
+    """The table's rows from a campaign's folder (each scenario's sweep summary.json)."""
+    rows = []
+    for name in scenarios:
+        runs = json.loads((Path(out) / name / "summary.json").read_text())["runs"]
         ok = [strict(r) for r in runs]
         ms = [r.get("metrics") or {} for r in runs]
         rows.append({
@@ -114,6 +120,16 @@ def table(rows, level) -> str:
     return "\n".join(lines) + "\n"
 
 
+def document(rows, level, seeds, table_path) -> str:
+    """The table as a page of docs/, saying the command that made it."""
+    cmd = (f"`.venv/bin/python -m auvsil.noise_campaign --level {level} --seeds {seeds} "
+           f"--table {table_path}`")
+    return (f"# Sonar-noise campaign: `{level}`\n\nProduced by {cmd} (about 15 minutes on two "
+            "cores; do not edit by hand; `--from DIR` rebuilds it from a campaign's folder). "
+            "Faults and sensing: [faults.md](faults.md); how the CAS copes with noisy ranges: "
+            "[cas.md](cas.md).\n\n" + table(rows, level))
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m auvsil.noise_campaign", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -124,16 +140,21 @@ def main(argv=None) -> int:
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--out")
     ap.add_argument("--table")
+    ap.add_argument("--from", dest="from_dir", help="no runs: the table of this campaign folder")
     a = ap.parse_args(argv)
     names = a.scenarios.split(",")
-    unknown = [s for s in names if not (REPO / "config" / "scenarios" / f"{s}.yaml").exists()]
+    unknown = [] if a.from_dir else [
+        s for s in names if not (REPO / "config" / "scenarios" / f"{s}.yaml").exists()]
     if unknown or a.seeds < 1:
         ap.error(f"unknown scenarios {unknown}" if unknown else "--seeds must be >= 1")
-    rows = campaign(a.level, a.seeds, a.first_seed, names, a.workers, a.out)
+    if a.from_dir:
+        rows = rows_from(a.from_dir, names)
+    else:
+        rows = campaign(a.level, a.seeds, a.first_seed, names, a.workers, a.out)
     text = table(rows, a.level)
     print(text, end="")
     if a.table:
-        Path(a.table).write_text(text)
+        Path(a.table).write_text(document(rows, a.level, a.seeds, a.table))
     return 0 if all(r["strict_success"] == r["runs"] for r in rows) else 1
 
 
