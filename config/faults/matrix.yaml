@@ -145,12 +145,10 @@ cases:
     scenario: level_ice
     runner: host
     why: >-
-      a 5 m jump of the depth estimate under ice: the ice depth is measured from the FLS
-      against the same estimate, so the depth limit moves with the error once the ice is
-      re-measured (confirmed echoes, a fitted line over 5 beams, 2 scans); before the
-      echo confirmation it came 0.5 m inside the critical distance for 9 s
+      a 5 m jump uses the ice margin (15 m) down to 10 m, the critical distance: the
+      CAS cannot see its own depth error and comes inside it until it re-measures the ice
     faults: [{t_s: 200, target: nav_depth, kind: bias, value: 5}]
-    expect: {completed: true}
+    expect: {completed: true, breach: true}
   # ---- channels and nodes ----------------------------------------------------------------
   - name: state_est_frozen_at_cas
     scenario: smoke_flat

@@ -124,7 +124,7 @@ def document(rows, level, seeds, table_path) -> str:
     """The table as a page of docs/, saying the command that made it."""
     cmd = (f"`.venv/bin/python -m auvsil.noise_campaign --level {level} --seeds {seeds} "
            f"--table {table_path}`")
-    return (f"# Sonar-noise campaign: `{level}`\n\nProduced by {cmd} (about 15 minutes on two "
+    return (f"# Sonar-noise campaign: `{level}`\n\nProduced by {cmd} (about 8 minutes on two "
             "cores; do not edit by hand; `--from DIR` rebuilds it from a campaign's folder). "
             "Faults and sensing: [faults.md](faults.md); how the CAS copes with noisy ranges: "
             "[cas.md](cas.md).\n\n" + table(rows, level))
