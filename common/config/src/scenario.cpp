@@ -90,7 +90,8 @@ Scenario load_scenario(const std::string& path) {
       top.choice_or("autopilot", "lq_torque_alloc",
                     {"lq_rudder", "lq_torque_alloc", "lq_integral_roll", "feedback_linearization"});
   s.autopilot_priority = top.choice_or("autopilot_priority", "roll", {"roll", "pitch_yaw"});
-  s.sensor_profile = top.choice_or("sensor_profile", "config", {"config", "ideal", "mild", "fls", "realistic"});
+  s.sensor_profile =
+      top.choice_or("sensor_profile", "config", {"config", "ideal", "mild", "fls", "realistic"});
   if (top.has("reference_steps")) {
     for (const Node& st : top.sequence("reference_steps")) {
       st.only_keys({"t_s", "yaw_deg", "pitch_deg", "roll_deg"});
