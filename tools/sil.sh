@@ -110,6 +110,13 @@ stop_all() {
     local deadline=$((SECONDS + 3))
     while kill -0 "$LOGGER_PID" 2>/dev/null && ((SECONDS < deadline)); do sleep 0.05; done
     kill -INT "$LOGGER_PID" 2>/dev/null
+    # Never hang on it: a logger that does not close its log in 5 s is killed, and said so.
+    deadline=$((SECONDS + 5))
+    while kill -0 "$LOGGER_PID" 2>/dev/null && ((SECONDS < deadline)); do sleep 0.05; done
+    if kill -0 "$LOGGER_PID" 2>/dev/null; then
+      echo "sil.sh: the logger did not stop; killed (the log may lack its last events)" >&2
+      kill -KILL "$LOGGER_PID" 2>/dev/null
+    fi
     wait "$LOGGER_PID" 2>/dev/null
     LOGGER_PID=""
   fi
