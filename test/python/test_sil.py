@@ -128,9 +128,12 @@ def test_stock_lcm_logger_still_works(tmp_path):
 
 def test_sigint_stops_everything_and_keeps_the_log(tmp_path):
     out = tmp_path / "run"
+    # SIGINT at its default in the child whatever this process inherited: bash cannot trap a
+    # signal that was ignored when it started (a harness run in the background ignores it).
     proc = subprocess.Popen([str(SIL), "run", str(SMOKE), "--out", str(out), "--speed", "1",
                              "--no-plots"], env=ENV, stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+                            stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     url_file = out / "bus.url"
     deadline = time.time() + 30
     while not url_file.exists() and time.time() < deadline:
