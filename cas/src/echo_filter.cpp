@@ -53,7 +53,7 @@ bool EchoFilter::confirmed(int c, double range_m) const {
 
 SonarFrame EchoFilter::filter(const SonarFrame& raw) {
   if (p_.window <= 1) return raw;
-  if (have_last_ && raw.utime_us == last_in_.utime_us) return last_result_;
+  if (last_utime_us_ == raw.utime_us) return last_result_;
   const double max_range = std::isfinite(raw.max_range_m) && raw.max_range_m > 0.0
                                ? raw.max_range_m
                                : 0.0;  // a broken frame: nothing counts as an echo
@@ -88,8 +88,7 @@ SonarFrame EchoFilter::filter(const SonarFrame& raw) {
   history_[0] = now;
   frames_ = std::min(frames_ + 1, std::min(p_.window - 1, kMaxWindow));
   last_out_ = confirmed_now;
-  have_last_ = true;
-  last_in_ = raw;
+  last_utime_us_ = raw.utime_us;
   last_result_ = out;
   return out;
 }

@@ -154,24 +154,22 @@ void BottomFollower::measure(const AltimeterReading& r, const NavState& s) {
     // eq. 7.1.1, from the body origin (the altimeter sits vertical_mount_z_m below it)
     const double h = (hv + cfg_.vertical_mount_z_m) * std::cos(s.pitch_rad);
     const double dt = r.t_s - t_last_h_;
-    // The tracker restarts after a gap, on a switch to or from "no return", and at a step.
-    const bool track = cfg_.altitude_noise_sigma_m > 0.0 && have_h_ && dt <= cfg_.blind_timeout_s &&
-                       no_return_ == last_no_return_;
-    if (track && dt > 1e-6) {
+    if (cfg_.altitude_noise_sigma_m > 0.0) {
+      // The tracker restarts after a gap, on a switch to or from "no return", and at a step.
+      const bool restart = !have_h_ || dt > cfg_.blind_timeout_s || no_return_ != last_no_return_;
       const double h_pred = h_ + hdot_ * dt;
       const double residual = h - h_pred;
       const double sigma = cfg_.altitude_noise_sigma_m + cfg_.altitude_noise_fraction * h_pred;
-      if (std::abs(residual) > cfg_.tracker_gate_sigmas * sigma) {
-        hdot_ = 0.0;  // a real step: start again from it
+      if (restart || (dt > 1e-6 && std::abs(residual) > cfg_.tracker_gate_sigmas * sigma)) {
+        hdot_ = 0.0;  // start again from this measurement
         h_ = h;
-      } else {
+      } else if (dt > 1e-6) {
         const AlphaBeta k = altitude_tracker_gains(sigma, cfg_.altitude_accel_sigma_mps2, dt);
         h_ = h_pred + k.alpha * residual;
         hdot_ += k.beta / dt * residual;
+      } else {
+        h_ = h;  // a repeated sample
       }
-    } else if (cfg_.altitude_noise_sigma_m > 0.0) {
-      if (!track) hdot_ = 0.0;
-      h_ = h;
     } else {
       if (have_h_) {
         if (dt > 1e-6) {

@@ -18,6 +18,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 
 #include "auvsil/cas/types.hpp"
 
@@ -58,8 +59,8 @@ class EchoFilter {
   int frames_ = 0;                             // previous frames held in history_
   Returns last_out_{};                         // confirmed echoes of the previous frame
   std::array<int, kChannels> held_{};          // consecutive dropouts filled per channel
-  bool have_last_ = false;
-  SonarFrame last_in_{}, last_result_{};
+  int64_t last_utime_us_ = -1;                 // the frame last filtered (-1: none yet) ...
+  SonarFrame last_result_{};                   // ... and its result
   EchoFilterCounts counts_;
 };
 
