@@ -87,7 +87,8 @@ double edge_law(double yaw, Side side, double d, double d_rate, double ff_away, 
   // distance rate, so that the closed loop is the designed one in both cases.
   const double ff = std::isfinite(ff_away) ? ff_away : -alpha_fb;
   const double away =
-      std::clamp(fb + ff, -p.edge_max_heading_offset_rad, p.edge_max_heading_offset_rad);
+      std::clamp(fb + ff, -std::min(p.edge_max_toward_offset_rad, p.edge_max_heading_offset_rad),
+                 p.edge_max_heading_offset_rad);
   return yaw + sigma * away;  // + psi (eq. 10.3.1); away from the obstacle = towards side
 }
 
@@ -194,9 +195,12 @@ double EdgeFollower::step(const SonarMeasurements& m, const VehicleState& s, dou
   if (g.waypoint_index != leg_index_ && !g.mission_complete) {
     // A new leg (the waypoint was reached or passed round the obstacle, or lies inside it,
     // ch. 13): while the edge is still alongside, go on round it towards the new leg's line,
-    // ending on that line with nothing ahead; with nothing alongside, hand back now.
+    // ending on that line with nothing ahead; with nothing alongside, hand back now, unless
+    // the vehicle is out wide on the manoeuvre side of the new line (a current set it off
+    // the edge): the guidance would steer it back across the obstacle's side blind.
     const Range& r = side_ == Side::kPort ? m.sss_starboard : m.sss_port;
-    if (r.echo && r.range_m < 2.0 * p.edge_distance_m) {
+    const bool wide = sigma * g.cross_track_m > p.edge_leave_cross_track_m;
+    if ((r.echo && r.range_m < 2.0 * p.edge_distance_m) || wide) {
       leg_index_ = g.waypoint_index;
       start_along_m_ = g.along_track_m;
       left_line_ = true;

@@ -72,6 +72,7 @@ void CasParams::validate() const {
   check("edge_trigger_dwell_s", edge_trigger_dwell_s, 0.0, 1e4);
   check("edge_side_equal_tolerance_m", edge_side_equal_tolerance_m, 0.0, 100.0);
   check_deg("edge_max_heading_offset_deg", edge_max_heading_offset_rad, 0.01, pi);
+  check_deg("edge_max_toward_offset_deg", edge_max_toward_offset_rad, 0.01, pi);
   check_deg("edge_start_heading_deg", edge_start_heading_rad, 0.01, 3.1416);
   check("edge_max_turns", edge_max_turns, 0.5, 100.0);
   check("edge_min_duration_s", edge_min_duration_s, 0.0, 1e5);

@@ -105,6 +105,7 @@ const std::vector<Key>& keys() {
       CAS_D(edge_trigger_dwell_s),
       CAS_D(edge_side_equal_tolerance_m),
       CAS_DEG(edge_max_heading_offset_deg, edge_max_heading_offset_rad),
+      CAS_DEG(edge_max_toward_offset_deg, edge_max_toward_offset_rad),
       CAS_D(edge_min_duration_s),
       CAS_D(edge_max_turns),
       CAS_DEG(edge_start_heading_deg, edge_start_heading_rad),

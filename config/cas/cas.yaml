@@ -58,6 +58,13 @@ depth_limit_dwell_s: 3.0
 edge_trigger_dwell_s: 1.0
 edge_side_equal_tolerance_m: 0.5
 edge_max_heading_offset_deg: 90.0
+# Towards the obstacle side at most this (not in the thesis, where it is the same 90 deg).
+# Between the vertical FLS ahead (15 deg wide) and the side-scans abeam the vehicle is
+# blind; turning in at full rudder after a receding shore (a bay), it met the islet's next
+# spur within 10.8 m (11.2). 5 deg of heading error gives about 3.6 deg/s of yaw rate in the
+# closed heading loop (full rudder 5.3): an edge of 12 m radius or more is still followed at
+# 20 m, and the FLS sweeps the sector before the vehicle is in it.
+edge_max_toward_offset_deg: 5.0
 edge_min_duration_s: 20.0
 edge_max_turns: 100.0          # net turns in edge following after which it hands back (orbit guard; 100 = off: handing back made things worse)
 edge_start_heading_deg: 60.0   # edge following from a reflexive rejoin only heading within this of the leg

@@ -30,20 +30,21 @@ fls:                              # forward-looking sonar: 45 beams of 1 x 15 de
   tilt_deg: 0.0                   # depression of the fan centre
   azimuth_deg: 0.0
 
-# Seeded sensor model (docs/faults.md); off = the thesis's noise-free sonar. A scenario's
-# `sensor_profile` picks a preset instead: `realistic` holds typical figures for sonars of
-# this class. Their range resolution is millimetres to centimetres (Tritech PA500
-# altimeter 1 mm, Teledyne BlueView M900-130 FLS 1.3 cm), so the error is what resolution
-# leaves out: the footprint of a 6-15 deg beam on a rough or sloping bottom (0.05 m) and
-# the sound-speed error (3 m/s in 1500 m/s: 0.2 % of range); 1 % of returns lost at
-# random, all beyond 80 deg incidence, 0.2 % ghosts (fish, bubbles, multipath).
+# Seeded sensor model (docs/faults.md), on by default with typical figures for sonars of
+# this class (the `realistic` profile); a scenario's `sensor_profile: ideal` is the thesis's
+# noise-free sonar, and `mild`/`fls` are presets of the noise campaign. Range resolution of
+# such sonars is millimetres to centimetres (Tritech PA500 altimeter 1 mm, Teledyne BlueView
+# M900-130 FLS 1.3 cm), so the error is what resolution leaves out: the footprint of a
+# 6-15 deg beam on a rough or sloping bottom (0.05 m) and the sound-speed error (3 m/s in
+# 1500 m/s: 0.2 % of range); 1 % of returns lost at random, all beyond 80 deg incidence,
+# 0.2 % ghosts (fish, bubbles, multipath). The scenario's seed draws the noise.
 noise:
-  enabled: false
+  enabled: true
   range_sigma_m: 0.05             # [m] constant part of the standard deviation
   range_sigma_fraction: 0.002     # [-] part proportional to range
-  dropout_probability: 0.0        # [-] per return (STATUS_INVALID)
-  grazing_dropout_deg: 0.0        # echoes met more than this from the surface normal are lost (0 = off)
-  spurious_probability: 0.0       # [-] per return: a spurious echo (ghost) instead
+  dropout_probability: 0.01       # [-] per return (STATUS_INVALID)
+  grazing_dropout_deg: 80.0       # echoes met more than this from the surface normal are lost (0 = off)
+  spurious_probability: 0.002     # [-] per return: a spurious echo (ghost) instead
   spurious_min_range_m: 1.0       # [m] ghosts lie uniformly from here to max range
   seed: 1
 

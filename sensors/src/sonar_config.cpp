@@ -139,11 +139,14 @@ SonarFileConfig load_sonar_config(const std::string& path) {
 }
 
 void apply_sensor_profile(const std::string& profile, NoiseConfig& n) {
+  // Every preset sets the whole error model (seed kept), whatever the file holds.
   auto set = [&n](double sigma_m, double fraction, double dropout) {
     n.enabled = true;
     n.range_sigma_m = sigma_m;
     n.range_sigma_fraction = fraction;
     n.dropout_probability = dropout;
+    n.grazing_dropout_rad = 0.0;
+    n.spurious_probability = 0.0;
   };
   if (profile == "config") return;
   if (profile == "ideal") {

@@ -62,6 +62,17 @@ TEST(EdgeLaw, SignsOfLaw10_3_1) {
   // Saturated at the configured heading offset.
   EXPECT_NEAR(edge_law(1.0, Side::kStarboard, 20, 0, 150 * kDeg, 2.05, g, p), 1.0 + 90 * kDeg,
               1e-12);
+  // Towards the obstacle no more than edge_max_toward_offset_deg (the blind sector between
+  // the FLS ahead and the side-scans abeam): far out and the edge receding (2 m/s opening),
+  // the thesis law turns in by 44 deg; limited, 5 deg, on both sides. Away is not limited.
+  EXPECT_LT(edge_law(1.0, Side::kStarboard, 60, 1.5, nan, 2.05, g, p), 1.0 - 40 * kDeg);
+  p.edge_max_toward_offset_rad = 5 * kDeg;
+  EXPECT_NEAR(edge_law(1.0, Side::kStarboard, 60, 1.5, nan, 2.05, g, p), 1.0 - 5 * kDeg, 1e-12);
+  EXPECT_NEAR(edge_law(1.0, Side::kPort, 60, 1.5, nan, 2.05, g, p), 1.0 + 5 * kDeg, 1e-12);
+  EXPECT_NEAR(edge_law(1.0, Side::kStarboard, 20, 0, 150 * kDeg, 2.05, g, p), 1.0 + 90 * kDeg,
+              1e-12);
+  EXPECT_NEAR(edge_law(1.0, Side::kStarboard, 21, 0, nan, 2.05, g, p), 1.0 + -g.lp_rad_per_m * 1.0,
+              1e-12);  // inside the limit: law 10.3.1 as it is
 }
 
 TEST(EdgeMeasure, FeedforwardFromSideScanAndLowerFls) {
@@ -242,6 +253,22 @@ TEST(EdgeFollower, EndsBackOnTheLinePastTheObstacle) {
   g.waypoint_index = 3;  // the leg changed (waypoint reached), nothing alongside: done
   ef2.step(m, s, 0.0, g, kNoIce, 1.0, p);
   EXPECT_TRUE(ef2.finished());
+  // The leg changed with nothing alongside but the vehicle 30 m out on the manoeuvre side of
+  // the new line (a current set it wide of the edge): the line lies across the obstacle's
+  // side, so it goes on (re-anchored) rather than hand the guidance a blind crossing; 30 m
+  // out on the other side it hands back.
+  for (const double xte_m : {30.0, -30.0}) {
+    EdgeFollower wide;
+    g.waypoint_index = 2;
+    g.along_track_m = 100;
+    wide.start(Side::kStarboard, g, 0.0, p, 2.05);
+    g.waypoint_index = 3;
+    g.cross_track_m = xte_m;
+    wide.step(m, s, 0.0, g, kNoIce, 1.0, p);
+    EXPECT_EQ(wide.finished(), xte_m < 0) << xte_m;
+    EXPECT_EQ(wide.legs_changed(), xte_m > 0 ? 1 : 0) << xte_m;
+  }
+  g.cross_track_m = 1.5;
   // A new leg with the edge still alongside (a waypoint passed round the obstacle, 11.4): go
   // on round it and end on the new leg's line.
   EdgeFollower ef3;

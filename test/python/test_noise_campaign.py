@@ -8,8 +8,12 @@ from __future__ import annotations
 
 import json
 import os
+from pathlib import Path
 
+import pytest
+import yaml
 from auvsil import noise_campaign
+from conftest import REPO
 
 
 def test_thesis_scenarios_hold_strictly_under_fls_noise(tmp_path):
@@ -60,3 +64,32 @@ def test_table_and_page_from_a_campaign_folder(tmp_path):
     assert noise_campaign.main(["--level", "realistic", "--seeds", "2", "--scenarios", "a,b",
                                 "--from", str(tmp_path), "--table", str(out)]) == 1
     assert out.read_text() == noise_campaign.document(rows, "realistic", 2, str(out))
+
+
+def test_heldout_terrain_flies_new_grids_of_the_scenarios_family(tmp_path):
+    os.environ.setdefault("AUVSIL_NO_BOOTSTRAP", "1")
+    rows = noise_campaign.campaign("realistic", seeds=2, first_seed=7,
+                                   scenarios=("rugged_terrain",), workers=2, out=tmp_path,
+                                   terrain="heldout")
+    assert rows[0]["runs"] == 2 and rows[0]["completed"] == 2, rows
+    runs = json.loads((tmp_path / "rugged_terrain" / "summary.json").read_text())["runs"]
+    committed = (REPO / "config" / "scenarios" / "terrain" / "rugged_terrain_bottom.asc")
+    grids = set()
+    for r in runs:
+        seed = r["params"]["terrain.generator.seed"]
+        lo, hi = noise_campaign.HELDOUT_SEEDS
+        assert lo <= seed <= hi  # never a committed grid's seed (those are below 100)
+        scenario = yaml.safe_load(open(f"{r['run_dir']}/scenario.yaml"))
+        bottom = Path(scenario["terrain"]["bottom"])
+        assert Path(r["run_dir"]) in bottom.parents
+        assert bottom.read_text() != committed.read_text()
+        grids.add(bottom.read_text())
+        # Scored, then its log deleted (--keep-logs keeps it).
+        assert (Path(r["run_dir"]) / "metrics.json").exists()
+        assert not (Path(r["run_dir"]) / "run.lcmlog").exists()
+    assert len(grids) == 2  # a new grid per run
+    page = noise_campaign.document(rows, "realistic", 2, "docs/h.md", "heldout")
+    assert "--terrain heldout" in page and "Terrain held out" in page
+    # Only scenarios flying a generated family can be held out.
+    with pytest.raises(SystemExit):
+        noise_campaign.main(["--terrain", "heldout", "--scenarios", "waypoint_in_obstacle"])

@@ -397,7 +397,15 @@ TEST(SonarConfigFile, RepoFileMatchesThesisAndRefusesBadValues) {
   EXPECT_NEAR(f.sonar.sss_starboard.max_from_nadir_rad, 80.0 * kDeg, 1e-12);
   EXPECT_EQ(f.sonar.fls.lines_per_beam, 3);
   EXPECT_EQ(f.sonar.fls.configuration, FlsConfiguration::kVertical);
-  EXPECT_FALSE(f.sonar.noise.enabled);
+  // Realistic sensing is the default: the repo file is the `realistic` preset.
+  EXPECT_TRUE(f.sonar.noise.enabled);
+  NoiseConfig realistic = f.sonar.noise;
+  apply_sensor_profile("realistic", realistic);
+  EXPECT_DOUBLE_EQ(f.sonar.noise.range_sigma_m, realistic.range_sigma_m);
+  EXPECT_DOUBLE_EQ(f.sonar.noise.range_sigma_fraction, realistic.range_sigma_fraction);
+  EXPECT_DOUBLE_EQ(f.sonar.noise.dropout_probability, realistic.dropout_probability);
+  EXPECT_NEAR(f.sonar.noise.grazing_dropout_rad, realistic.grazing_dropout_rad, 1e-12);
+  EXPECT_DOUBLE_EQ(f.sonar.noise.spurious_probability, realistic.spurious_probability);
   EXPECT_EQ(SonarModel(f.sonar).line_count(), SonarModel(d).line_count());
   const std::string bad = ::testing::TempDir() + "/bad_sonar.yaml";
   auto refuses = [&](const std::string& text, const std::string& key) {
@@ -589,8 +597,17 @@ TEST(SonarProfile, PresetsSetTheNoiseModelAndKeepTheSeed) {
   EXPECT_DOUBLE_EQ(n.range_sigma_fraction, 0.005);
   EXPECT_DOUBLE_EQ(n.dropout_probability, 0.05);
   EXPECT_EQ(n.seed, 77u);
+  apply_sensor_profile("realistic", n);
+  EXPECT_DOUBLE_EQ(n.grazing_dropout_rad, 80.0 * std::numbers::pi / 180.0);
+  EXPECT_DOUBLE_EQ(n.spurious_probability, 0.002);
+  // A preset is the whole model: mild and fls drop what realistic (or the file) added.
   apply_sensor_profile("mild", n);
   EXPECT_DOUBLE_EQ(n.dropout_probability, 0.01);
+  EXPECT_DOUBLE_EQ(n.grazing_dropout_rad, 0.0);
+  EXPECT_DOUBLE_EQ(n.spurious_probability, 0.0);
+  n.spurious_probability = 0.1;
+  apply_sensor_profile("fls", n);
+  EXPECT_DOUBLE_EQ(n.spurious_probability, 0.0);
   apply_sensor_profile("ideal", n);
   EXPECT_FALSE(n.enabled);
   EXPECT_THROW(apply_sensor_profile("perfect", n), auvsil::runtime::ConfigError);

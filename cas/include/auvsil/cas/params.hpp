@@ -93,6 +93,10 @@ struct CasParams {
   double edge_trigger_dwell_s = 1.0;         // obstacle ahead this long at the depth limit
   double edge_side_equal_tolerance_m = 0.5;  // side-scan ranges this close count as equal
   double edge_max_heading_offset_rad = 1.5707963267948966;  // |psi_des - psi| <= 90 deg
+  // Towards the obstacle side no more than this (thesis: the same 90 deg). Between the FLS
+  // ahead and the side-scan abeam the vehicle is blind; a hard turn towards the obstacle
+  // heads into that sector faster than the FLS sweep reveals it.
+  double edge_max_toward_offset_rad = 1.5707963267948966;
   double edge_min_duration_s = 20.0;
   double edge_max_turns = 100.0;  // orbit guard: net turns after which EF hands back (100: off)
   double edge_start_heading_rad =

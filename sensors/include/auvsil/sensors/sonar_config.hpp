@@ -27,8 +27,9 @@ void apply_sonar_yaml(const config::Node& node, SonarFileConfig& cfg);
 // Reads `path` on top of the thesis defaults.
 SonarFileConfig load_sonar_config(const std::string& path);
 
-// A scenario's `sensor_profile` on top of the loaded noise model (seed kept):
-//   config  sensors/sonar.yaml as it is
+// A scenario's `sensor_profile` on top of the loaded noise model; a preset sets the whole
+// error model (seed kept):
+//   config  sensors/sonar.yaml as it is (realistic figures: the default)
 //   ideal   no noise (the thesis's sonar)
 //   mild    range sigma 0.05 m + 0.2 % of range, 1 % dropouts
 //   fls     range sigma 0.1 m + 0.5 % of range, 5 % dropouts (FLS-class; the noise campaign)
