@@ -2,7 +2,7 @@
 # follower, depth control (pure algorithms). auvsil_gnc: the node.
 add_library(auvsil_gnc_lib STATIC
   src/linear_model.cpp src/allocation.cpp src/autopilot.cpp src/guidance.cpp
-  src/bottom_follower.cpp src/navigation.cpp)
+  src/bottom_follower.cpp src/navigation.cpp src/ains.cpp)
 target_include_directories(auvsil_gnc_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(auvsil_gnc_lib PUBLIC auvsil_math auvsil_faults_lib Eigen3::Eigen)
 
@@ -33,7 +33,7 @@ endif()
 if(TARGET auvsil_runtime AND TARGET auvsil_gnc_vehicle)
   add_library(auvsil_gnc_node STATIC node/gnc_node.cpp)
   target_link_libraries(auvsil_gnc_node PUBLIC auvsil_gnc_vehicle auvsil_gnc_config auvsil_runtime
-                                               auvsil_lcmtypes)
+                                               auvsil_lcmtypes auvsil_navsensors_config)
   add_executable(auvsil_gnc node/main.cpp)
   target_link_libraries(auvsil_gnc PRIVATE auvsil_gnc_node)
 endif()

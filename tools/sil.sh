@@ -3,9 +3,9 @@
 #
 #   tools/sil.sh run SCENARIO [--no-cas] [--speed S] [--realtime] [--faults LOG]
 #                             [--out DIR] [--host] [--max-time-s S] [--no-plots] [--lcm-logger]
-#       Starts the logger and every process (clock master, plant, sonar, gnc, cas)
-#       on a fresh bus (udpm://239.255.76.N:PORT?ttl=0), waits for the end of the
-#       mission (or max_time_s), stops everything, and writes DIR/run.lcmlog,
+#       Starts the logger and every process (clock master, plant, sonar, gnc, cas, and
+#       navsensors when the scenario's navigation is ains: docs/navigation.md) on a fresh
+#       bus (udpm://239.255.76.N:PORT?ttl=0), waits for the end of the mission (or max_time_s), stops everything, and writes DIR/run.lcmlog,
 #       DIR/metrics.json, DIR/report.html and plots, DIR/logs/<process>.log.
 #       The logger is auvsil_logger (lcm-logger's format, as a lockstep participant, so
 #       nothing is dropped); --lcm-logger uses the stock lcm-logger instead.
@@ -57,7 +57,7 @@ ensure_built() {
       exit 1
     }
   fi
-  for b in auvsil_clock auvsil_logger auvsil_plant auvsil_sonar auvsil_gnc auvsil_cas; do
+  for b in auvsil_clock auvsil_logger auvsil_plant auvsil_sonar auvsil_navsensors auvsil_gnc auvsil_cas; do
     [[ -x $BIN/$b ]] || { echo "sil.sh: $BIN/$b is missing (build failed?)" >&2; exit 1; }
   done
 }
@@ -69,7 +69,7 @@ new_url() {
 
 # Reads name, max_time_s and cas.enabled from a scenario file (validated fully by the nodes).
 scenario_field() {
-  "$PY" - "$1" "$2" <<'EOF'
+  "$PY" - "$1" "$2" "${AUVSIL_CONFIG_DIR:-$ROOT/config}/gnc/gnc.yaml" <<'EOF'
 import sys, yaml
 try:
     doc = yaml.safe_load(open(sys.argv[1]))
@@ -84,6 +84,16 @@ elif key == "max_time_s":
     print(doc.get("max_time_s", 600))
 elif key == "cas_enabled":
     print("false" if (doc.get("cas") or {}).get("enabled", True) is False else "true")
+elif key == "navigation":
+    # as gnc decides (navigation_mode_for): the scenario's key, its gnc block, gnc.yaml
+    mode = doc.get("navigation") or ((doc.get("gnc") or {}).get("navigation") or {}).get("mode")
+    if mode is None:
+        try:
+            gnc = yaml.safe_load(open(sys.argv[3])) or {}
+            mode = (gnc.get("navigation") or {}).get("mode")
+        except Exception:  # noqa: BLE001
+            mode = None
+    print(mode or "ideal")
 EOF
 }
 
@@ -192,6 +202,8 @@ cmd_run() {
   [[ -n $max_time ]] || max_time=$(scenario_field "$scenario" max_time_s)
   cas_enabled=$(scenario_field "$scenario" cas_enabled)
   [[ $cas_enabled == false ]] && no_cas=1
+  local navigation
+  navigation=$(scenario_field "$scenario" navigation)
   [[ -n $out ]] || out="$ROOT/runs/$name-$(date +%Y%m%d-%H%M%S)"
   mkdir -p "$out/logs" || die "run: cannot create $out"
   out=$(cd "$out" && pwd)
@@ -203,6 +215,7 @@ cmd_run() {
   local status_json clock_rc participants
   if [[ $host -eq 1 ]]; then
     participants="plant,sonar,gnc"
+    [[ $navigation == ains ]] && participants+=",navsensors"
     [[ $no_cas -eq 1 ]] || participants+=",cas"
     [[ -n $faults ]] && participants+=",faults"
     local host_args=(--scenario "$scenario" --log "$out/run.lcmlog" --max-time-s "$max_time" --summary "$out/clock.json")
@@ -223,6 +236,7 @@ cmd_run() {
     url=$(new_url)
     echo "$url" >"$out/bus.url"
     local nodes=(plant sonar gnc)
+    [[ $navigation == ains ]] && nodes+=(navsensors)
     [[ $no_cas -eq 0 ]] && nodes+=(cas)
     participants=$(IFS=,; echo "${nodes[*]}")
     if [[ $stock_logger -eq 1 ]]; then

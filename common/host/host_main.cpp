@@ -1,4 +1,5 @@
-// auvsil_host: the plant, sonar, gnc and cas nodes in one process on memq://,
+// auvsil_host: the plant, sonar, gnc and cas nodes (and navsensors when the scenario's
+// navigation is ains) in one process on memq://,
 // driven by the same lockstep as separate processes (for sweeps and fast tests).
 // Writes the run's LCM log itself (lcm-logger cannot listen to memq://).
 #include <csignal>
@@ -12,6 +13,7 @@
 #include "auvsil/runtime/cli.hpp"
 #include "auvsil/runtime/fault_replayer.hpp"
 #include "auvsil/runtime/host.hpp"
+#include "auvsil/sensors/nav_sensors_node.hpp"
 #include "auvsil/sensors/sonar_node.hpp"
 
 using namespace auvsil;
@@ -38,7 +40,8 @@ int main(int argc, char** argv) {
   };
   const std::string usage = runtime::usage_text(
       "auvsil_host", "--scenario FILE [--no-cas] [--log FILE] [options]",
-      "Runs plant, sonar, gnc and cas in one process on memq:// in lockstep, as fast as the "
+      "Runs plant, sonar, gnc and cas (and navsensors when the scenario's navigation is ains) "
+      "in one process on memq:// in lockstep, as fast as the "
       "machine allows, and prints a one-line JSON summary. Exit 0 when the run ended "
       "normally, 1 when it failed, 2 on bad arguments or configuration.",
       specs);
@@ -62,9 +65,12 @@ int main(int argc, char** argv) {
     std::map<std::string, std::string> node_args = {{"scenario", args.at("scenario")}};
     node_args["config-dir"] = runtime::arg_text(args, "config-dir", config::default_config_dir());
     node_args["config_dir"] = node_args["config-dir"];
+    const gnc::NavigationMode navigation =
+        gnc::navigation_mode_for(scenario, node_args["config-dir"]);
     nodes.push_back(plant::make_plant_node());
     nodes.push_back(sensors::make_sonar_node());
-    nodes.push_back(gnc::make_gnc_node(no_cas));
+    if (navigation == gnc::NavigationMode::kAins) nodes.push_back(sensors::make_nav_sensors_node());
+    nodes.push_back(gnc::make_gnc_node(no_cas, navigation));
     if (!no_cas) nodes.push_back(cas::make_cas_node());
     if (args.count("faults")) nodes.push_back(runtime::make_fault_replayer());
     for (auto& n : nodes) {

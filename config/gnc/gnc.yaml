@@ -3,8 +3,18 @@
 rate_hz: 50               # fixed by the contracts; checked, not changeable
 linearisation_speed_mps: 2.0474   # u0 of thesis 5.1
 
-navigation:               # ideal navigation: truth + optional seeded noise and bias (thesis 2.3)
-  noise_std:
+navigation:               # docs/navigation.md
+  mode: ideal             # ideal: truth + optional seeded noise and bias (thesis 2.3) | ains:
+                          # aided inertial navigation (IMU, DVL, depth, attitude; a scenario's
+                          # `navigation:` key wins)
+  ains:                   # the error-state Kalman filter's own settings; its sensor model is
+                          # config/sensors/navigation.yaml (the datasheets)
+    initial_position_sigma_m: 0.5    # launch point known to a surface fix
+    initial_velocity_sigma_mps: 0.1
+    initial_attitude_sigma_deg: 0.5  # the launch pose's attitude (a surface alignment)
+    gate_chi2_per_dof: 25.0          # aiding refused beyond NIS > 25 x its dimension (5 sigma)
+    max_imu_gap_s: 1.0               # IMU gaps longer than this are not bridged
+  noise_std:                # ideal navigation only
     position_m: 0.0
     depth_m: 0.0
     attitude_deg: 0.0

@@ -1,7 +1,9 @@
-// auvsil_gnc: navigation (ideal), LOS guidance, bottom follower, depth control
-// and the autopilots (thesis chapters 5-7), wired to the bus at 50 Hz.
+// auvsil_gnc: navigation (ideal or aided inertial), LOS guidance, bottom follower, depth
+// control and the autopilots (thesis chapters 5-7), wired to the bus at 50 Hz.
 //
-// Inputs:  STATE_TRUTH (50 Hz, required)  -> ideal navigation -> STATE_EST (50 Hz)
+// Inputs:  ideal: STATE_TRUTH (50 Hz, required) -> ideal navigation -> STATE_EST (50 Hz)
+//          ains:  IMU (50 Hz), DVL (5 Hz), DEPTH, ATTITUDE (10 Hz), all required -> the
+//                 error-state Kalman filter (auvsil/gnc/ains.hpp) -> STATE_EST, NAV_STATUS
 //          SONAR_RANGES (10 Hz, required) -> bottom follower
 //          AUTOPILOT_REF (10 Hz, required unless --no-cas) -> the autopilot's references
 // Outputs: STATE_EST (50 Hz), ACTUATOR_CMD (50 Hz), GUIDANCE (10 Hz, every 5th step).
@@ -17,8 +19,12 @@
 #include <Eigen/Core>
 
 #include "auvsil/actuator_cmd_t.hpp"
+#include "auvsil/attitude_sensor_t.hpp"
 #include "auvsil/autopilot_ref_t.hpp"
 #include "auvsil/config/scenario.hpp"
+#include "auvsil/depth_sensor_t.hpp"
+#include "auvsil/dvl_t.hpp"
+#include "auvsil/gnc/ains.hpp"
 #include "auvsil/gnc/autopilot.hpp"
 #include "auvsil/gnc/bottom_follower.hpp"
 #include "auvsil/gnc/gnc_config.hpp"
@@ -27,10 +33,13 @@
 #include "auvsil/gnc/navigation.hpp"
 #include "auvsil/gnc/vehicle_adapter.hpp"
 #include "auvsil/guidance_t.hpp"
+#include "auvsil/imu_t.hpp"
 #include "auvsil/math/rotation.hpp"
+#include "auvsil/nav_status_t.hpp"
 #include "auvsil/plant/params.hpp"
 #include "auvsil/runtime/cli.hpp"
 #include "auvsil/runtime/node.hpp"
+#include "auvsil/sensors/nav_sensors_config.hpp"
 #include "auvsil/sonar_ranges_t.hpp"
 #include "auvsil/vehicle_state_t.hpp"
 
@@ -143,27 +152,46 @@ AltimeterReading reading_from_msg(const sonar_ranges_t& m, const NavState& est,
 
 class GncNode : public runtime::NodeBase {
  public:
-  explicit GncNode(bool no_cas)
-      : NodeBase(
-            "gnc", 50.0,
-            "Navigation (ideal: STATE_EST from STATE_TRUTH, optional seeded noise), LOS waypoint "
-            "guidance (thesis ch. 6), FLS-aided bottom follower (ch. 7), depth control (10.3) and "
-            "the LQ / feedback-linearising autopilots with table 5.1 fin allocation (ch. 5). "
-            "Ends the run with 'mission complete' at the last waypoint."),
+  GncNode(bool no_cas, NavigationMode mode)
+      : NodeBase("gnc", 50.0,
+                 "Navigation (ideal: STATE_EST from STATE_TRUTH, optional seeded noise; ains: an "
+                 "error-state Kalman filter on IMU, DVL, depth and attitude sensor, "
+                 "docs/navigation.md), LOS waypoint guidance (thesis ch. 6), FLS-aided bottom "
+                 "follower (ch. 7), depth control (10.3) and the LQ / feedback-linearising "
+                 "autopilots with table 5.1 fin allocation (ch. 5). Ends the run with 'mission "
+                 "complete' at the last waypoint. This interface: navigation " +
+                     std::string(to_string(mode)) + " (--navigation ideal|ains)."),
         no_cas_(no_cas),
-        truth_(add_input<vehicle_state_t>(
-            "STATE_TRUTH", 50.0, Need::kRequired,
-            "truth state; republished as STATE_EST by the ideal navigation")),
+        mode_(mode),
         sonar_(add_input<sonar_ranges_t>(
             "SONAR_RANGES", 10.0, Need::kRequired,
             "vertical/forward altimeter and FLS centre beam for the bottom follower")),
         est_(add_output<vehicle_state_t>(
-            "STATE_EST", 50.0, "navigation estimate (ideal: truth + configured noise/bias)")),
+            "STATE_EST", 50.0,
+            "navigation estimate of the tick before (ideal: truth + configured noise/bias; "
+            "ains: the filter's)")),
         cmd_(add_output<actuator_cmd_t>(
             "ACTUATOR_CMD", 50.0,
             "fin angles [rad] (top, bottom, port, starboard) and propeller [rev/s]")),
         guid_(add_output<guidance_t>(
             "GUIDANCE", 10.0, "LOS heading and bottom-follower pitch proposal, leg, errors")) {
+    if (mode_ == NavigationMode::kIdeal) {
+      truth_ = &add_input<vehicle_state_t>(
+          "STATE_TRUTH", 50.0, Need::kRequired,
+          "truth state; republished as STATE_EST by the ideal navigation");
+    } else {
+      imu_ = &add_input<imu_t>("IMU", 50.0, Need::kRequired,
+                               "two 100 Hz IMU samples per tick: the strapdown propagation");
+      dvl_ = &add_input<dvl_t>("DVL", 5.0, Need::kRequired,
+                               "bottom-track velocity: the filter's velocity aiding");
+      depth_sensor_ = &add_input<depth_sensor_t>("DEPTH", 10.0, Need::kRequired,
+                                                 "pressure depth: the filter's depth aiding");
+      attitude_ = &add_input<attitude_sensor_t>(
+          "ATTITUDE", 10.0, Need::kRequired,
+          "roll, pitch and heading: the filter's attitude aiding and its initial attitude");
+      nav_status_ = &add_output<nav_status_t>(
+          "NAV_STATUS", 10.0, "the filter's covariance of STATE_EST, biases and aiding counts");
+    }
     if (!no_cas_)
       ref_ =
           &add_input<autopilot_ref_t>("AUTOPILOT_REF", 10.0, Need::kRequired,
@@ -175,6 +203,8 @@ class GncNode : public runtime::NodeBase {
     return {
         {"--no-cas",
          "no CAS runs: feed gnc's own guidance to the autopilot (AUTOPILOT_REF not subscribed)"},
+        {"--navigation MODE",
+         "ideal | ains (default: the scenario's navigation key, else gnc.yaml's navigation.mode)"},
         {"--autopilot NAME",
          "override: lq_rudder | lq_torque_alloc | lq_integral_roll | feedback_linearization"},
         {"--priority P", "override the allocation priority: roll | pitch_yaw"},
@@ -192,6 +222,14 @@ class GncNode : public runtime::NodeBase {
     if (auto b = scenario_.block("gnc")) gnc_over = b->yaml();
     if (auto b = scenario_.block("plant")) plant_over = b->yaml();
     cfg_ = load_gnc_config(dir + "/gnc/gnc.yaml", gnc_over);
+    const NavigationMode wanted = navigation_mode_for(scenario_, dir);
+    if (args.count("navigation") && args.at("navigation") != to_string(mode_))
+      throw ConfigError("--navigation must be ideal or ains");
+    if (!args.count("navigation") && wanted != mode_)
+      throw ConfigError(std::string("gnc: the scenario asks for navigation ") + to_string(wanted) +
+                        " but this node was made for " + to_string(mode_) +
+                        " (start it with --navigation " + to_string(wanted) + ")");
+    if (mode_ == NavigationMode::kAins) configure_ains(dir);
     const plant::VehicleParams vp =
         plant::load_vehicle(dir + "/vehicle/hugin1000.yaml", plant_over);
     const VehicleDesignData vd = design_data_from_vehicle(vp, cfg_.u0_mps);
@@ -240,8 +278,10 @@ class GncNode : public runtime::NodeBase {
     const double dt = ctx.dt_s() > 0 ? ctx.dt_s() : 0.02;
     // ---- navigation
     std::optional<NavState> est;
-    if (truth_.has() && finite_truth(truth_.latest())) {
-      NavState e = nav_->estimate(nav_from_msg(truth_.latest()));
+    if (mode_ == NavigationMode::kAins) {
+      est = ains_step(ctx);
+    } else if (truth_->has() && finite_truth(truth_->latest())) {
+      NavState e = nav_->estimate(nav_from_msg(truth_->latest()));
       e.t_s = t;
       e = nav_faults_.apply(faults(), ctx.utime_us, e);
       est = e;
@@ -249,7 +289,7 @@ class GncNode : public runtime::NodeBase {
       msg_from_nav(e, m);
       est_.publish(m);
       bad_truth_reported_ = false;
-    } else if (truth_.has() && !bad_truth_reported_) {
+    } else if (truth_->has() && !bad_truth_reported_) {
       std::cerr << "gnc: STATE_TRUTH with non-finite or absurd fields at t=" << t
                 << " s: holding the last actuator demand\n";
       bad_truth_reported_ = true;
@@ -368,6 +408,184 @@ class GncNode : public runtime::NodeBase {
   }
 
  private:
+  void configure_ains(const std::string& dir) {
+    // The filter is tuned from the sensors' datasheet figures (the file, not the scenario's
+    // nav_sensors block: a sensor worse than its datasheet is not known to the filter).
+    const sensors::NavSensorSpec spec =
+        sensors::load_nav_sensor_spec(dir + "/sensors/navigation.yaml");
+    AinsConfig a;
+    a.gravity_mps2 = sensors::kNavGravityMps2;
+    a.sensors.gyro_arw_rad_per_sqrt_s = spec.imu.gyro_arw_rad_per_sqrt_s;
+    a.sensors.gyro_bias_sigma_radps = spec.imu.gyro_bias_sigma_radps;
+    a.sensors.gyro_bias_rw_radps_per_sqrt_s = spec.imu.gyro_bias_rw_radps_per_sqrt_s;
+    a.sensors.accel_vrw_mps_per_sqrt_s = spec.imu.accel_vrw_mps_per_sqrt_s;
+    // The accelerometer's scale error acts on gravity like a bias: the initial bias
+    // uncertainty holds both.
+    const double scale_on_g = spec.imu.accel_scale_sigma * sensors::kNavGravityMps2;
+    a.sensors.accel_bias_sigma_mps2 = std::hypot(spec.imu.accel_bias_sigma_mps2, scale_on_g);
+    a.sensors.accel_bias_rw_mps2_per_sqrt_s = spec.imu.accel_bias_rw_mps2_per_sqrt_s;
+    a.sensors.dvl_noise_sigma_mps = std::max(spec.dvl.noise_sigma_mps, 1e-4);
+    a.sensors.dvl_scale_sigma = spec.dvl.scale_error_sigma;
+    a.sensors.dvl_position_body_m = spec.dvl.position_body_m;
+    a.sensors.depth_noise_sigma_m = std::max(spec.depth.noise_sigma_m, 1e-4);
+    a.sensors.depth_bias_sigma_m = spec.depth.bias_sigma_m;
+    a.sensors.roll_pitch_noise_sigma_rad = std::max(spec.attitude.roll_pitch_noise_sigma_rad, 1e-6);
+    a.sensors.heading_noise_sigma_rad = std::max(spec.attitude.heading_noise_sigma_rad, 1e-6);
+    a.sensors.heading_bias_sigma_rad = spec.attitude.heading_bias_sigma_rad;
+    a.initial_position_sigma_m = cfg_.ains.initial_position_sigma_m;
+    a.initial_velocity_sigma_mps = cfg_.ains.initial_velocity_sigma_mps;
+    a.initial_attitude_sigma_rad = cfg_.ains.initial_attitude_sigma_rad;
+    a.gate_chi2_per_dof = cfg_.ains.gate_chi2_per_dof;
+    a.max_imu_gap_s = cfg_.ains.max_imu_gap_s;
+    try {
+      ains_.emplace(a);
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(std::string("gnc: ") + e.what());
+    }
+  }
+
+  // One aiding measurement waiting for the propagation to reach its time of validity.
+  struct Aiding {
+    int64_t valid_utime = 0;
+    int kind = 0;  // 0 DVL, 1 depth, 2 attitude
+    Eigen::Vector3d z = Eigen::Vector3d::Zero();
+  };
+
+  void count(AidingResult r, int32_t& accepted) {
+    if (r == AidingResult::kAccepted)
+      ++accepted;
+    else
+      ++rejected_updates_;
+  }
+
+  // The aided inertial navigation at one step: initialise from the attitude and depth
+  // sensors, propagate with the new IMU samples, apply the aiding in time order, and
+  // return the estimate for the tick before this one (as the ideal navigation does).
+  std::optional<NavState> ains_step(const runtime::TickContext& ctx) {
+    Ains& f = *ains_;
+    for (const auto& m : dvl_->fresh()) {
+      bottom_lock_ = m.status == dvl_t::STATUS_BOTTOM_LOCK;
+      if (bottom_lock_)
+        pending_.push_back(
+            {m.valid_utime,
+             0,
+             {m.velocity_body_mps[0], m.velocity_body_mps[1], m.velocity_body_mps[2]}});
+    }
+    for (const auto& m : depth_sensor_->fresh())
+      if (m.status == depth_sensor_t::STATUS_VALID)
+        pending_.push_back({m.valid_utime, 1, {m.depth_m, 0.0, 0.0}});
+    for (const auto& m : attitude_->fresh())
+      if (m.status == attitude_sensor_t::STATUS_VALID)
+        pending_.push_back({m.valid_utime, 2, {m.roll_rad, m.pitch_rad, m.heading_rad}});
+    std::stable_sort(pending_.begin(), pending_.end(), [](const Aiding& a, const Aiding& b) {
+      return a.valid_utime < b.valid_utime;
+    });
+    if (!f.initialised() && !nav_lost_) {
+      // The mission starts from the launch pose (a surface fix and alignment: the scenario's
+      // start) at t = 0, so STATE_EST is there from tick 1 as with the ideal navigation; the
+      // sensors correct it from their first readings on.
+      const auto& st = scenario_.start;
+      const Eigen::Vector3d euler(0.0, 0.0, st.heading_rad);
+      const Eigen::Matrix3d r = math::rotation_body_to_ned(0.0, 0.0, st.heading_rad);
+      f.initialise(0.0, Eigen::Vector3d(st.north_m, st.east_m, st.depth_m),
+                   r * Eigen::Vector3d(st.speed_mps, 0.0, 0.0), euler, false);
+      std::erase_if(pending_, [](const Aiding& a) { return a.valid_utime <= 0; });
+    }
+    if (f.initialised()) {
+      for (const auto& m : imu_->fresh()) {
+        if (m.status != imu_t::STATUS_VALID) continue;
+        for (int i = 0; i < 2; ++i) {
+          const double t_end = 1e-6 * static_cast<double>(m.sample_end_utime[i]);
+          const double step = t_end - f.state().t_s;
+          if (step <= 1e-7) continue;  // before the filter's time (the start, or repeated)
+          apply_pending(f, m.sample_end_utime[i] - static_cast<int64_t>(std::llround(1e6 * step)));
+          const Eigen::Vector3d w(m.angular_rate_radps[3 * i], m.angular_rate_radps[3 * i + 1],
+                                  m.angular_rate_radps[3 * i + 2]);
+          const Eigen::Vector3d a(m.specific_force_mps2[3 * i], m.specific_force_mps2[3 * i + 1],
+                                  m.specific_force_mps2[3 * i + 2]);
+          if (!f.propagate(w, a, step)) {
+            ++imu_rejected_;
+            if (step > cfg_.ains.max_imu_gap_s && !nav_lost_) {
+              // Nothing to bridge the gap with: the solution is lost, STATE_EST stops (the
+              // CAS's state_lost watchdog takes over).
+              nav_lost_ = true;
+              std::cerr << "gnc: t=" << ctx.t_s() << " s: IMU gap of " << step
+                        << " s: aided inertial navigation lost, STATE_EST stops\n";
+            }
+          }
+        }
+      }
+      apply_pending(f, static_cast<int64_t>(std::llround(1e6 * f.state().t_s)));
+    }
+    // Published for the tick before this one, like the ideal navigation's truth.
+    const int64_t ref_us = ctx.utime_us - ctx.tick_period_us;
+    const double ahead = 1e-6 * static_cast<double>(ref_us) - f.state().t_s;
+    const bool usable = f.initialised() && !nav_lost_ && ahead <= cfg_.ains.max_imu_gap_s;
+    if (ctx.due(10.0)) publish_nav_status(f, ref_us, usable);
+    if (!usable) return std::nullopt;  // not started, lost, or the IMU stalled: say nothing
+    NavState e = f.nav_state(ahead);
+    for (int i = 0; i < 4; ++i) e.fin_rad[i] = have_cmd_ ? last_cmd_.fin_rad[i] : 0.0;
+    e.propeller_rps = have_cmd_ ? last_cmd_.propeller_rps : 0.0;
+    e.t_s = ctx.t_s();
+    e = nav_faults_.apply(faults(), ctx.utime_us, e);
+    vehicle_state_t m{};
+    msg_from_nav(e, m);
+    est_.publish(m);
+    return e;
+  }
+
+  // Applies the waiting aiding valid up to t_us (1 ms tolerance); refuses stale ones.
+  void apply_pending(Ains& f, int64_t t_us) {
+    const int64_t now_us = static_cast<int64_t>(std::llround(1e6 * f.state().t_s));
+    auto it = pending_.begin();
+    for (; it != pending_.end() && it->valid_utime <= t_us + 1000; ++it) {
+      if (it->valid_utime < now_us - 100000) {  // more than 0.1 s old: refused
+        ++rejected_updates_;
+        continue;
+      }
+      if (it->kind == 0) {
+        const AidingResult r = f.update_dvl(it->z);
+        if (r == AidingResult::kAccepted) last_dvl_s_ = f.state().t_s;
+        count(r, dvl_updates_);
+      }
+      if (it->kind == 1) count(f.update_depth(it->z.x()), depth_updates_);
+      if (it->kind == 2) count(f.update_attitude(it->z.x(), it->z.y(), it->z.z()), att_updates_);
+    }
+    pending_.erase(pending_.begin(), it);
+  }
+
+  void publish_nav_status(const Ains& f, int64_t valid_us, bool usable) {
+    nav_status_t s{};
+    s.valid_utime = valid_us;
+    s.initialised = usable ? 1 : 0;
+    s.since_dvl_s = -1.0;
+    if (!usable) {  // neutral: nothing estimated
+      nav_status_->publish(s);
+      return;
+    }
+    const AinsMatrix& p = f.covariance();
+    for (int i = 0; i < 9; ++i)
+      for (int j = 0; j < 9; ++j) s.covariance_pva[9 * i + j] = p(i, j);
+    const AinsState& x = f.state();
+    for (int k = 0; k < 3; ++k) {
+      s.position_sigma_m[k] = std::sqrt(p(kPos + k, kPos + k));
+      s.velocity_sigma_mps[k] = std::sqrt(p(kVel + k, kVel + k));
+      s.attitude_sigma_rad[k] = std::sqrt(p(kAtt + k, kAtt + k));
+      s.gyro_bias_radps[k] = x.gyro_bias_radps[k];
+      s.accel_bias_mps2[k] = x.accel_bias_mps2[k];
+    }
+    s.dvl_scale_error = x.dvl_scale;
+    s.heading_bias_rad = x.heading_bias_rad;
+    s.depth_bias_m = x.depth_bias_m;
+    s.bottom_lock = bottom_lock_ ? 1 : 0;
+    s.since_dvl_s = last_dvl_s_ < 0.0 ? -1.0 : x.t_s - last_dvl_s_;
+    s.dvl_updates = dvl_updates_;
+    s.depth_updates = depth_updates_;
+    s.attitude_updates = att_updates_;
+    s.rejected_updates = rejected_updates_ + imu_rejected_;
+    nav_status_->publish(s);
+  }
+
   bool usable(const autopilot_ref_t& r, double t) {
     const bool finite = std::isfinite(r.roll_ref_rad) && std::isfinite(r.pitch_ref_rad) &&
                         std::isfinite(r.yaw_ref_rad) && std::isfinite(r.speed_ref_mps) &&
@@ -403,7 +621,19 @@ class GncNode : public runtime::NodeBase {
   }
 
   bool no_cas_;
-  runtime::Input<vehicle_state_t>& truth_;
+  NavigationMode mode_;
+  runtime::Input<vehicle_state_t>* truth_ = nullptr;
+  runtime::Input<imu_t>* imu_ = nullptr;
+  runtime::Input<dvl_t>* dvl_ = nullptr;
+  runtime::Input<depth_sensor_t>* depth_sensor_ = nullptr;
+  runtime::Input<attitude_sensor_t>* attitude_ = nullptr;
+  runtime::Output<nav_status_t>* nav_status_ = nullptr;
+  std::optional<Ains> ains_;
+  std::vector<Aiding> pending_;
+  bool bottom_lock_ = false, nav_lost_ = false;
+  double last_dvl_s_ = -1.0;
+  int32_t dvl_updates_ = 0, depth_updates_ = 0, att_updates_ = 0, rejected_updates_ = 0,
+          imu_rejected_ = 0;
   runtime::Input<sonar_ranges_t>& sonar_;
   runtime::Input<autopilot_ref_t>* ref_ = nullptr;
   runtime::Output<vehicle_state_t>& est_;
@@ -429,8 +659,29 @@ class GncNode : public runtime::NodeBase {
 
 }  // namespace
 
-std::unique_ptr<runtime::NodeBase> make_gnc_node(bool no_cas) {
-  return std::make_unique<GncNode>(no_cas);
+std::unique_ptr<runtime::NodeBase> make_gnc_node(bool no_cas, NavigationMode navigation) {
+  return std::make_unique<GncNode>(no_cas, navigation);
+}
+
+}  // namespace auvsil::gnc
+
+namespace auvsil::gnc {
+
+NavigationMode navigation_mode_from_args(int argc, char** argv) {
+  std::string scenario, dir = config::default_config_dir();
+  for (int i = 1; i + 1 < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--navigation")
+      return std::string(argv[i + 1]) == "ains" ? NavigationMode::kAins : NavigationMode::kIdeal;
+    if (a == "--scenario") scenario = argv[i + 1];
+    if (a == "--config-dir") dir = argv[i + 1];
+  }
+  if (scenario.empty()) return NavigationMode::kIdeal;
+  try {
+    return navigation_mode_for(config::load_scenario(scenario), dir);
+  } catch (const std::exception&) {
+    return NavigationMode::kIdeal;  // configure() loads the scenario again and says what is wrong
+  }
 }
 
 }  // namespace auvsil::gnc

@@ -51,7 +51,21 @@ GncConfig parse_gnc_config(const config::Node& root) {
   c.u0_mps = root.number_or("linearisation_speed_mps", 2.0474, 0.5, 5.0);
 
   if (auto nav = root.maybe_child("navigation")) {
-    nav->only_keys({"noise_std", "bias"});
+    nav->only_keys({"mode", "noise_std", "bias", "ains"});
+    c.navigation_mode = nav->choice_or("mode", "ideal", {"ideal", "ains"}) == "ains"
+                            ? NavigationMode::kAins
+                            : NavigationMode::kIdeal;
+    if (auto a = nav->maybe_child("ains")) {
+      a->only_keys({"initial_position_sigma_m", "initial_velocity_sigma_mps",
+                    "initial_attitude_sigma_deg", "gate_chi2_per_dof", "max_imu_gap_s"});
+      c.ains.initial_attitude_sigma_rad =
+          a->number_or("initial_attitude_sigma_deg", 0.5, 0.0, 90.0) * kDeg;
+      c.ains.initial_position_sigma_m = a->number_or("initial_position_sigma_m", 0.5, 0.0, 1e4);
+      c.ains.initial_velocity_sigma_mps =
+          a->number_or("initial_velocity_sigma_mps", 0.1, 0.0, 10.0);
+      c.ains.gate_chi2_per_dof = a->number_or("gate_chi2_per_dof", 25.0, 1.0, 1e6);
+      c.ains.max_imu_gap_s = a->number_or("max_imu_gap_s", 1.0, 0.02, 60.0);
+    }
     if (auto s = nav->maybe_child("noise_std")) c.navigation.noise_std = nav_errors(*s, true);
     if (auto b = nav->maybe_child("bias")) c.navigation.bias = nav_errors(*b, false);
   }
@@ -140,6 +154,19 @@ GncConfig parse_gnc_config(const config::Node& root) {
   }
   if (auto n = root.maybe_child("depth_controller")) c.depth_design = outer(*n);
   return c;
+}
+
+NavigationMode navigation_mode_for(const config::Scenario& scenario,
+                                   const std::string& config_dir) {
+  if (scenario.navigation)
+    return *scenario.navigation == "ains" ? NavigationMode::kAins : NavigationMode::kIdeal;
+  YAML::Node over;
+  if (auto b = scenario.block("gnc")) over = b->yaml();
+  return load_gnc_config(config_dir + "/gnc/gnc.yaml", over).navigation_mode;
+}
+
+const char* to_string(NavigationMode mode) {
+  return mode == NavigationMode::kAins ? "ains" : "ideal";
 }
 
 GncConfig load_gnc_config(const std::string& path, const YAML::Node& overrides) {

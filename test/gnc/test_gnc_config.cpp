@@ -82,3 +82,44 @@ TEST(GncScenarios, AllLoad) {
   EXPECT_NEAR(a.reference_steps[0].pitch_rad, std::numbers::pi / 4, 1e-12);
   EXPECT_TRUE(a.waypoints.empty());
 }
+
+TEST(GncConfig, NavigationModeIdealByDefaultAinsFromTheScenarioOrGncYaml) {
+  const GncConfig c = load_gnc_config(kConfig + "/gnc/gnc.yaml");
+  EXPECT_EQ(c.navigation_mode, NavigationMode::kIdeal);  // the thesis's, the default
+  EXPECT_EQ(c.ains.gate_chi2_per_dof, 25.0);
+  EXPECT_EQ(c.ains.initial_position_sigma_m, 0.5);
+  const auto ideal = config::load_scenario(kConfig + "/scenarios/lawnmower.yaml");
+  EXPECT_EQ(navigation_mode_for(ideal, kConfig), NavigationMode::kIdeal);
+  const auto ains = config::load_scenario(kConfig + "/scenarios/lawnmower_ains.yaml");
+  EXPECT_EQ(navigation_mode_for(ains, kConfig), NavigationMode::kAins);
+  // The scenario's gnc block can choose it too; the top-level key wins over it.
+  const std::string base = kConfig + "/scenarios/lawnmower.yaml";
+  std::ifstream f(base);
+  std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  const std::string dir = std::filesystem::path(base).parent_path().string();
+  auto scenario = [&](const std::string& name, const std::string& extra) {
+    std::string t = text;
+    t.replace(t.find("terrain/"), 8, dir + "/terrain/");
+    return config::load_scenario(write_tmp(name, t + extra));
+  };
+  EXPECT_EQ(
+      navigation_mode_for(scenario("nav_gnc.yaml", "gnc: {navigation: {mode: ains}}\n"), kConfig),
+      NavigationMode::kAins);
+  EXPECT_EQ(navigation_mode_for(
+                scenario("nav_both.yaml", "navigation: ideal\ngnc: {navigation: {mode: ains}}\n"),
+                kConfig),
+            NavigationMode::kIdeal);
+  try {
+    scenario("nav_bad.yaml", "navigation: kalman\n");
+    ADD_FAILURE() << "accepted navigation: kalman";
+  } catch (const config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("navigation"), std::string::npos) << e.what();
+  }
+  try {
+    load_gnc_config(write_tmp("gnc_bad_gate.yaml",
+                              with_replaced("gate_chi2_per_dof: 25.0", "gate_chi2_per_dof: 0.1")));
+    ADD_FAILURE() << "accepted gate_chi2_per_dof 0.1";
+  } catch (const config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("gate_chi2_per_dof"), std::string::npos) << e.what();
+  }
+}

@@ -7,7 +7,8 @@ import subprocess
 import pytest
 from conftest import BIN, REPO
 
-NODES = ["auvsil_plant", "auvsil_sonar", "auvsil_gnc", "auvsil_cas", "auvsil_testnode"]
+NODES = ["auvsil_plant", "auvsil_sonar", "auvsil_navsensors", "auvsil_gnc", "auvsil_cas",
+         "auvsil_testnode"]
 
 
 def run(*args, timeout=30):
@@ -45,7 +46,8 @@ def test_bus_with_ttl_or_other_provider_is_refused(url):
     assert "ttl" in res.stderr or "only udpm" in res.stderr
 
 
-@pytest.mark.parametrize("name", ["auvsil_plant", "auvsil_sonar", "auvsil_gnc", "auvsil_cas"])
+@pytest.mark.parametrize("name", ["auvsil_plant", "auvsil_sonar", "auvsil_navsensors",
+                                  "auvsil_gnc", "auvsil_cas"])
 def test_bad_scenario_is_refused_with_file_and_key(name, tmp_path):
     bad = tmp_path / "bad.yaml"
     src = (REPO / "config" / "scenarios" / "smoke_flat.yaml").read_text()

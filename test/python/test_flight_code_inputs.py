@@ -1,6 +1,7 @@
 """Flight code (gnc, cas) subscribes nothing a real vehicle could not know: no truth
-channel, except STATE_TRUTH for gnc's ideal navigation (the thesis's, 2.3). Read from
-every node's --interface, so a new subscription cannot slip in unseen."""
+channel, except STATE_TRUTH for gnc's ideal navigation (the thesis's, 2.3); with the aided
+inertial navigation (``navigation: ains``) not even that. Read from every node's
+--interface, so a new subscription cannot slip in unseen."""
 
 from __future__ import annotations
 
@@ -8,7 +9,7 @@ import re
 import subprocess
 
 import pytest
-from conftest import BIN
+from conftest import BIN, REPO
 
 # Channels only the harness may read: the simulation's truth.
 TRUTH = {"STATE_TRUTH", "SONAR_TRUTH", "CLEARANCE_TRUTH"}
@@ -28,6 +29,37 @@ def test_flight_code_subscribes_no_truth(node):
     assert subs, "no subscriptions parsed"
     assert subs & TRUTH <= ALLOWED[node], f"{node} subscribes truth: {sorted(subs & TRUTH)}"
     assert "SONAR_RANGES" in subs  # it does read the sonar, only not its truth
+
+
+NAV_SENSORS = {"IMU", "DVL", "DEPTH", "ATTITUDE"}
+
+
+def test_gnc_with_aided_inertial_navigation_subscribes_no_truth_at_all():
+    subs = subscriptions("auvsil_gnc", "--navigation", "ains")
+    assert not subs & TRUTH, f"gnc (ains) subscribes truth: {sorted(subs & TRUTH)}"
+    assert NAV_SENSORS <= subs and "SONAR_RANGES" in subs
+    # The same with the mode from a scenario, and with --no-cas.
+    scen = REPO / "config" / "scenarios" / "lawnmower_ains.yaml"
+    assert not subscriptions("auvsil_gnc", "--scenario", str(scen)) & TRUTH
+    assert not subscriptions("auvsil_gnc", "--scenario", str(scen), "--no-cas") & TRUTH
+    # The ideal navigation keeps its STATE_TRUTH and reads no navigation sensor.
+    ideal = subscriptions("auvsil_gnc", "--navigation", "ideal")
+    assert "STATE_TRUTH" in ideal and not ideal & NAV_SENSORS
+
+
+def test_cas_reads_the_estimate_whatever_the_navigation():
+    subs = subscriptions("auvsil_cas")
+    assert "STATE_EST" in subs and not subs & TRUTH
+
+
+def test_navigation_sensors_publish_only_measurements():
+    out = subprocess.run([BIN / "auvsil_navsensors", "--interface"], capture_output=True,
+                         text=True, timeout=10, check=True).stdout
+    pubs = out.split("\npublishes:\n", 1)[1]
+    for ch in NAV_SENSORS:
+        assert re.search(rf"^\s+{ch}\s", pubs, re.M), ch
+    assert not any(re.search(rf"^\s+{ch}\s", pubs, re.M) for ch in TRUTH)
+    assert "STATE_TRUTH" in out.split("\npublishes:\n", 1)[0]  # what it measures from
 
 
 def test_sonar_publishes_truth_apart_from_what_it_measures():

@@ -9,3 +9,8 @@ if(TARGET auvsil_sonar_node)
   target_compile_definitions(test_sonar_node PRIVATE AUVSIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(test_sonar_node DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60)
 endif()
+
+add_executable(test_nav_sensors test_nav_sensors.cpp)
+target_link_libraries(test_nav_sensors PRIVATE auvsil_navsensors_lib GTest::gtest_main)
+target_compile_definitions(test_nav_sensors PRIVATE AUVSIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(test_nav_sensors DISCOVERY_TIMEOUT 30)

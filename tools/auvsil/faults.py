@@ -73,8 +73,9 @@ SONARS = ("vertical_altimeter", "forward_altimeter", "sss_port", "sss_starboard"
 FINS = ("fin_top", "fin_bottom", "fin_port", "fin_starboard")
 ACTUATORS = FINS + ("propeller",)
 NAV = ("nav", "nav_position", "nav_heading", "nav_depth")
+NAV_SENSORS = ("imu_gyro", "imu_accel", "dvl", "depth_sensor", "heading_sensor")
 #: the fixed target names; besides these: "channel:NAME", "channel:NAME@node", "node:NAME"
-TARGETS = SONARS + ACTUATORS + NAV
+TARGETS = SONARS + ACTUATORS + NAV + NAV_SENSORS
 FLS_BEAMS = 45
 
 SONAR_KINDS = ("clear", "dropout", "stuck", "bias", "noise", "scale", "max_range", "spurious")
@@ -82,6 +83,10 @@ FIN_KINDS = ("clear", "dropout", "stuck", "bias", "noise", "scale", "rate_limit"
 PROPELLER_KINDS = ("clear", "dropout", "stuck", "bias", "noise", "scale")
 NAV_KINDS = ("clear", "freeze")
 NAV_OFFSET_KINDS = ("clear", "bias", "drift")
+IMU_KINDS = ("clear", "bias", "noise", "scale")
+DVL_KINDS = ("clear", "dropout", "bias", "noise", "scale")
+DEPTH_SENSOR_KINDS = ("clear", "dropout", "bias", "noise", "stuck")
+HEADING_SENSOR_KINDS = ("clear", "dropout", "bias", "noise")
 CHANNEL_KINDS = ("clear", "drop", "delay", "freeze", "corrupt")
 NODE_KINDS = ("clear", "silent")
 
@@ -154,6 +159,14 @@ def kinds_for(target: str) -> tuple[str, ...] | None:
         return NAV_KINDS
     if target in NAV:
         return NAV_OFFSET_KINDS
+    if target in ("imu_gyro", "imu_accel"):
+        return IMU_KINDS
+    if target == "dvl":
+        return DVL_KINDS
+    if target == "depth_sensor":
+        return DEPTH_SENSOR_KINDS
+    if target == "heading_sensor":
+        return HEADING_SENSOR_KINDS
     if parse_channel_target(target) is not None:
         return CHANNEL_KINDS
     if parse_node_target(target) is not None:
@@ -162,13 +175,16 @@ def kinds_for(target: str) -> tuple[str, ...] | None:
 
 
 def owner_of(target: str) -> str:
-    """Who applies a fault on the target: "sonar", "plant", "gnc", "runtime" or ""."""
+    """Who applies a fault on the target: "sonar", "plant", "gnc", "navsensors", "runtime"
+    or ""."""
     if target in SONARS:
         return "sonar"
     if target in ACTUATORS:
         return "plant"
     if target in NAV:
         return "gnc"
+    if target in NAV_SENSORS:
+        return "navsensors"
     if parse_channel_target(target) is not None or parse_node_target(target) is not None:
         return "runtime"
     return ""
@@ -190,6 +206,8 @@ def value_rule(target: str, kind: str) -> ValueRule | None:
     """The allowed values of a kind on a target it applies to; None: value is not checked."""
     sonar = owner_of(target) == "sonar"
     propeller = target == "propeller"
+    if owner_of(target) == "navsensors":
+        return _nav_sensor_rule(target, kind)
     if kind == "stuck":
         if sonar:
             return ValueRule(0.0, 1000.0, "m")
@@ -229,6 +247,35 @@ def value_rule(target: str, kind: str) -> ValueRule | None:
     return None
 
 
+def _nav_sensor_rule(target: str, kind: str) -> ValueRule | None:
+    """value_rule for the navigation sensors (units by target)."""
+    gyro, accel = target == "imu_gyro", target == "imu_accel"
+    heading, depth = target == "heading_sensor", target == "depth_sensor"
+    if kind == "bias":
+        if gyro:
+            return ValueRule(-0.1, 0.1, "rad/s")
+        if accel:
+            return ValueRule(-10.0, 10.0, "m/s^2")
+        if heading:
+            return ValueRule(-math.pi, math.pi, "rad")
+        return ValueRule(-1000.0, 1000.0, "m") if depth else ValueRule(-10.0, 10.0, "m/s")
+    if kind == "noise":
+        if gyro:
+            return ValueRule(0.0, 1.0, "rad/s (standard deviation)")
+        if heading:
+            return ValueRule(0.0, 1.0, "rad (standard deviation)")
+        if accel:
+            return ValueRule(0.0, 10.0, "m/s^2 (standard deviation)")
+        if depth:
+            return ValueRule(0.0, 100.0, "m (standard deviation)")
+        return ValueRule(0.0, 10.0, "m/s (standard deviation)")
+    if kind == "scale":
+        return ValueRule(0.0, 10.0, "(factor)")
+    if kind == "stuck":
+        return ValueRule(-100.0, 10000.0, "m")
+    return None
+
+
 def describe_targets() -> str:
     """= describe_targets() in faults.cpp: the target families and their kinds."""
     return ("sonars (vertical_altimeter, forward_altimeter, sss_port, sss_starboard, fls "
@@ -236,6 +283,9 @@ def describe_targets() -> str:
             + "; fins (fin_top, fin_bottom, fin_port, fin_starboard): " + ", ".join(FIN_KINDS)
             + "; propeller: " + ", ".join(PROPELLER_KINDS) + "; nav: " + ", ".join(NAV_KINDS)
             + "; nav_position, nav_heading, nav_depth: " + ", ".join(NAV_OFFSET_KINDS)
+            + "; imu_gyro, imu_accel: " + ", ".join(IMU_KINDS) + "; dvl: " + ", ".join(DVL_KINDS)
+            + "; depth_sensor: " + ", ".join(DEPTH_SENSOR_KINDS)
+            + "; heading_sensor: " + ", ".join(HEADING_SENSOR_KINDS)
             + "; channel:NAME or channel:NAME@node: " + ", ".join(CHANNEL_KINDS)
             + "; node:NAME: " + ", ".join(NODE_KINDS))
 
@@ -298,6 +348,11 @@ def value_table() -> str:
         ("nav", "nav", NAV_KINDS),
         ("nav_position, nav_depth", "nav_position", NAV_OFFSET_KINDS),
         ("nav_heading", "nav_heading", NAV_OFFSET_KINDS),
+        ("imu_gyro (every axis)", "imu_gyro", IMU_KINDS),
+        ("imu_accel (every axis)", "imu_accel", IMU_KINDS),
+        ("dvl (every axis of the bottom-track velocity)", "dvl", DVL_KINDS),
+        ("depth_sensor", "depth_sensor", DEPTH_SENSOR_KINDS),
+        ("heading_sensor", "heading_sensor", HEADING_SENSOR_KINDS),
         ("channel:NAME, channel:NAME@node (NAME, node: [A-Za-z0-9_-]{1,64}; @node: that "
          "receiver only)", "channel:X", CHANNEL_KINDS),
         ("node:NAME", "node:X", NODE_KINDS),

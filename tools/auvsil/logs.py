@@ -58,6 +58,11 @@ CHANNEL_TYPES: dict[str, str] = {
     "CAS_STATUS": "cas_status_t",
     "CLEARANCE_TRUTH": "clearance_t",
     "FAULTS": "fault_t",
+    "IMU": "imu_t",
+    "DVL": "dvl_t",
+    "DEPTH": "depth_sensor_t",
+    "ATTITUDE": "attitude_sensor_t",
+    "NAV_STATUS": "nav_status_t",
     "SIM_SILENT": "sim_silent_t",
 }
 

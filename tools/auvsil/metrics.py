@@ -378,6 +378,7 @@ def compute_metrics(log, scenario=None, wall_time_s: float | None = None,
     m["stop_reason"] = stop_reason(log)
     if m["stop_reason"] == "mission complete":
         m["completed"] = True
+    m.update(nav_metrics(log))
     m["log_events"] = log.n_events
     m["log_truncated"] = bool(log.truncated)
     m["log_corrupt_bytes"] = int(log.corrupt_bytes)
@@ -385,6 +386,159 @@ def compute_metrics(log, scenario=None, wall_time_s: float | None = None,
     found = provenance.foreign_messages(log, participants)
     m["foreign_messages"] = provenance.total(found)
     m["foreign_message_kinds"] = found
+    return m
+
+
+# 95 % two-sided bounds of chi-square with 9 degrees of freedom (the NEES of position,
+# velocity and attitude): 2.5 % and 97.5 % quantiles.
+NEES_DOF = 9
+NEES_BOUNDS = (2.700389, 19.022768)
+TICK_US = 20000  # the lockstep's base tick (DESIGN.md "Time")
+
+
+def _rotation(roll, pitch, yaw):
+    """Body -> NED rotations (n, 3, 3) for ZYX Euler angles (Fossen eq. 2.18)."""
+    cr, sr, cp, sp, cy, sy = (np.cos(roll), np.sin(roll), np.cos(pitch), np.sin(pitch),
+                              np.cos(yaw), np.sin(yaw))
+    r = np.empty((len(roll), 3, 3))
+    r[:, 0, 0], r[:, 0, 1], r[:, 0, 2] = cy * cp, -sy * cr + cy * sp * sr, sy * sr + cy * cr * sp
+    r[:, 1, 0], r[:, 1, 1], r[:, 1, 2] = sy * cp, cy * cr + sr * sp * sy, -cy * sr + sp * sy * cr
+    r[:, 2, 0], r[:, 2, 1], r[:, 2, 2] = -sp, cp * sr, cp * cr
+    return r
+
+
+def _rotation_vector(r):
+    """Rotation vectors (n, 3) of rotation matrices (n, 3, 3) (the log map)."""
+    c = np.clip((np.trace(r, axis1=1, axis2=2) - 1.0) / 2.0, -1.0, 1.0)
+    angle = np.arccos(c)
+    w = np.stack([r[:, 2, 1] - r[:, 1, 2], r[:, 0, 2] - r[:, 2, 0], r[:, 1, 0] - r[:, 0, 1]], 1)
+    s = np.sin(angle)
+    k = np.where(s > 1e-9, angle / (2.0 * np.where(s > 1e-9, s, 1.0)), 0.5)
+    return w * k[:, None]
+
+
+def nav_errors(log: Log) -> dict | None:
+    """Estimate against truth at the same instants: every ``STATE_EST`` stamped t refers
+    to the truth of the tick before (``NAV_STATUS.valid_utime`` says so where logged; the
+    ideal navigation republishes the truth it saw). Returns arrays (t_s, north, east, down
+    error [m] as truth minus estimate, horizontal truth distance [m] so far) or None when
+    the log lacks either channel."""
+    est, tru = log.get("STATE_EST"), log.get("STATE_TRUTH")
+    if not len(est) or not len(tru):
+        return None
+    lag = TICK_US
+    ns = log.get("NAV_STATUS")
+    if len(ns):
+        lag = int(np.median(ns["utime"] - ns["valid_utime"]))
+    tu = tru["utime"]
+    order = np.argsort(tu, kind="stable")
+    tu = tu[order]
+    want = est["utime"] - lag
+    i = np.searchsorted(tu, want)
+    ok = (i < len(tu)) & (tu[np.minimum(i, len(tu) - 1)] == want)
+    ei = np.flatnonzero(ok)
+    ti = order[i[ok]]
+    if not len(ei):
+        return None
+    tn, te, td = tru["north_m"][ti], tru["east_m"][ti], tru["depth_m"][ti]
+    step = np.hypot(np.diff(tn), np.diff(te))
+    out = {
+        "t_s": est["utime"][ei] * 1e-6,
+        "truth_utime": tu[i[ok]],
+        "est_index": ei,
+        "truth_index": ti,
+        "north_m": tn - est["north_m"][ei],
+        "east_m": te - est["east_m"][ei],
+        "down_m": td - est["depth_m"][ei],
+        "distance_m": np.concatenate([[0.0], np.cumsum(step)]),
+    }
+    good = np.isfinite(out["north_m"]) & np.isfinite(out["east_m"]) & np.isfinite(out["down_m"])
+    return {k: v[good] for k, v in out.items()}
+
+
+def nav_nees(log: Log, err: dict | None = None) -> dict | None:
+    """NEES of position, velocity and attitude (9 dof) at each ``NAV_STATUS``: the error
+    (truth at ``valid_utime`` minus the ``STATE_EST`` of the same tick; attitude as the
+    rotation about the NED axes from estimate to truth) weighed by ``covariance_pva``.
+    Returns (t_s, nees, 3-sigma of north, east, down [m]) or None."""
+    ns = log.get("NAV_STATUS")
+    if err is None:
+        err = nav_errors(log)
+    if not len(ns) or err is None:
+        return None
+    est, tru = log["STATE_EST"], log["STATE_TRUTH"]
+    eu = est["utime"][err["est_index"]]
+    pos = np.searchsorted(eu, ns["utime"])
+    ok = (pos < len(eu)) & (eu[np.minimum(pos, len(eu) - 1)] == ns["utime"])
+    ok &= ns["initialised"] == 1
+    if not np.any(ok):
+        return None
+    k = pos[ok]
+    e_i, t_i = err["est_index"][k], err["truth_index"][k]
+    r_t = _rotation(tru["roll_rad"][t_i], tru["pitch_rad"][t_i], tru["yaw_rad"][t_i])
+    r_e = _rotation(est["roll_rad"][e_i], est["pitch_rad"][e_i], est["yaw_rad"][e_i])
+
+    def vel(ch, idx, r):
+        return np.einsum("nij,nj->ni", r, np.stack([ch["u_mps"][idx], ch["v_mps"][idx],
+                                                    ch["w_mps"][idx]], 1))
+
+    e = np.concatenate([
+        np.stack([err["north_m"][k], err["east_m"][k], err["down_m"][k]], 1),
+        vel(tru, t_i, r_t) - vel(est, e_i, r_e),
+        _rotation_vector(np.einsum("nij,nkj->nik", r_t, r_e)),
+    ], 1)
+    cov = np.asarray(ns["covariance_pva"], dtype=float)[ok].reshape(-1, 9, 9)
+    good = np.all(np.isfinite(cov.reshape(len(cov), -1)), 1) & np.all(np.isfinite(e), 1)
+    e, cov = e[good], cov[good]
+    nees = np.einsum("ni,ni->n", e, np.linalg.solve(cov, e[:, :, None])[:, :, 0])
+    sig3 = 3.0 * np.sqrt(np.stack([cov[:, 0, 0], cov[:, 1, 1], cov[:, 2, 2]], 1))
+    return {"t_s": ns["utime"][ok][good] * 1e-6, "nees": nees, "sigma3_m": sig3,
+            "since_dvl_s": ns["since_dvl_s"][ok][good], "error_m": e[:, :3]}
+
+
+def nav_metrics(log: Log) -> dict:
+    """Navigation error keys (docs/metrics.md "Navigation"); None where not computable."""
+    m: dict = {"nav_mode": "ains" if len(log.get("NAV_STATUS")) else "ideal"}
+    keys = ("nav_horizontal_error_rms_m", "nav_horizontal_error_max_m",
+            "nav_horizontal_error_final_m", "nav_vertical_error_rms_m", "nav_vertical_error_max_m",
+            "nav_distance_m", "nav_horizontal_drift_per_distance",
+            "nav_horizontal_max_error_per_distance", "nav_vertical_drift_per_distance",
+            "nav_nees_mean", "nav_nees_in_bounds_fraction", "nav_nees_above_fraction",
+            "nav_horizontal_sigma3_max_m", "nav_within_3sigma_fraction", "nav_dvl_outage_max_s",
+            "nav_dvl_updates", "nav_rejected_updates")
+    m.update({k: None for k in keys})
+    err = nav_errors(log)
+    if err is None or not len(err["t_s"]):
+        return m
+    h = np.hypot(err["north_m"], err["east_m"])
+    v = np.abs(err["down_m"])
+    d = float(err["distance_m"][-1])
+    m["nav_horizontal_error_rms_m"] = _f(np.sqrt(np.mean(h * h)))
+    m["nav_horizontal_error_max_m"] = _f(np.max(h))
+    m["nav_horizontal_error_final_m"] = _f(h[-1])
+    m["nav_vertical_error_rms_m"] = _f(np.sqrt(np.mean(v * v)))
+    m["nav_vertical_error_max_m"] = _f(np.max(v))
+    m["nav_distance_m"] = _f(d)
+    if d > 0:
+        m["nav_horizontal_drift_per_distance"] = _f(h[-1] / d)
+        m["nav_horizontal_max_error_per_distance"] = _f(np.max(h) / d)
+        m["nav_vertical_drift_per_distance"] = _f(v[-1] / d)
+    nn = nav_nees(log, err)
+    if nn is not None and len(nn["nees"]):
+        x = nn["nees"]
+        m["nav_nees_mean"] = _f(np.mean(x))
+        inb = (x >= NEES_BOUNDS[0]) & (x <= NEES_BOUNDS[1])
+        m["nav_nees_in_bounds_fraction"] = _f(np.mean(inb))
+        m["nav_nees_above_fraction"] = _f(np.mean(x > NEES_BOUNDS[1]))
+        s3h = np.hypot(nn["sigma3_m"][:, 0], nn["sigma3_m"][:, 1])
+        m["nav_horizontal_sigma3_max_m"] = _f(np.max(s3h))
+        inside = np.all(np.abs(nn["error_m"]) <= nn["sigma3_m"], 1)
+        m["nav_within_3sigma_fraction"] = _f(np.mean(inside))
+    ns = log.get("NAV_STATUS")
+    if len(ns):
+        m["nav_dvl_outage_max_s"] = _f(np.max(ns["since_dvl_s"]))
+        m["nav_dvl_updates"] = int(ns["dvl_updates"][-1])
+        m["nav_rejected_updates"] = int(ns["rejected_updates"][-1])
     return m
 
 

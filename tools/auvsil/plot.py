@@ -11,7 +11,10 @@ table and these plots on one page):
   follower) marks where those modes start;
 - ``timeseries.png``: altitude, depth, pitch, heading, fins, clearance, CAS mode;
 - ``view3d.png``: 3-D view of the terrain and the path;
-- ``fls.png``: contact sheet of FLS images (FLS_IMAGE carries PNG pictures).
+- ``fls.png``: contact sheet of FLS images (FLS_IMAGE carries PNG pictures);
+- ``navigation.png``: navigation error (truth minus STATE_EST) north, east and down with
+  the filter's 3-sigma band from NAV_STATUS, and the time since the last DVL update (runs
+  with ``navigation: ains``; docs/navigation.md).
 
 A plot whose data is missing from the log is skipped. The scenario (terrain,
 waypoints, critical distance) comes from ``--scenario``, else from
@@ -36,7 +39,7 @@ from matplotlib.collections import LineCollection  # noqa: E402
 from matplotlib.colors import LightSource  # noqa: E402
 
 from .logs import Log, LogError, read_log  # noqa: E402
-from .metrics import DEFAULT_CRITICAL_DISTANCE_M, MODE_NAMES  # noqa: E402
+from .metrics import DEFAULT_CRITICAL_DISTANCE_M, MODE_NAMES, nav_errors, nav_nees  # noqa: E402
 from .scenario import Grid, ScenarioError, load_scenario, read_asc  # noqa: E402
 
 MODE_COLOURS = {0: "#7f7f7f", 1: "#1f77b4", 2: "#d62728", 3: "#9467bd", 4: "#2ca02c",
@@ -441,8 +444,43 @@ def plot_fls(rd: RunData, path: Path, n_max: int = 16) -> bool:
     return True
 
 
+def plot_navigation(rd: RunData, path: Path) -> bool:
+    """Estimate against truth with the filter's 3-sigma band (needs NAV_STATUS)."""
+    if not len(rd.log.get("NAV_STATUS")):
+        return False
+    err = nav_errors(rd.log)
+    nn = nav_nees(rd.log, err)
+    if err is None or nn is None or not len(nn["t_s"]):
+        return False
+    fig, axes = plt.subplots(4, 1, figsize=(11, 10), sharex=True)
+    idx = _decimate(len(err["t_s"]))
+    t = err["t_s"][idx]
+    for k, (ax, key, name) in enumerate(zip(axes[:3], ("north_m", "east_m", "down_m"),
+                                            ("north", "east", "down"), strict=True)):
+        ax.fill_between(nn["t_s"], -nn["sigma3_m"][:, k], nn["sigma3_m"][:, k], color="C0",
+                        alpha=0.25, lw=0, label="filter 3-sigma")
+        ax.plot(t, err[key][idx], "C3", lw=0.9, label="truth - estimate")
+        ax.set_ylabel(f"{name} error [m]")
+        ax.grid(alpha=0.3)
+    axes[0].legend(loc="upper left", fontsize=8)
+    ax = axes[3]
+    ax.plot(nn["t_s"], np.maximum(nn["since_dvl_s"], 0.0), "k", lw=0.9)
+    ax.set_ylabel("DVL outage [s]")
+    ax2 = ax.twinx()
+    ax2.semilogy(nn["t_s"], np.maximum(nn["nees"], 1e-3), "C2", lw=0.5, alpha=0.6)
+    ax2.axhline(19.02, color="C2", ls="--", lw=0.8)
+    ax2.set_ylabel("NEES (9 dof), 97.5 % bound", color="C2")
+    ax.set_xlabel("time [s]")
+    ax.grid(alpha=0.3)
+    fig.suptitle(_title(rd) + ": navigation (aided inertial)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return True
+
+
 PLOTS = (("top", plot_top), ("lateral", plot_lateral), ("timeseries", plot_timeseries),
-         ("view3d", plot_3d), ("fls", plot_fls))
+         ("view3d", plot_3d), ("fls", plot_fls), ("navigation", plot_navigation))
 
 
 def make_plots(log, out_dir, scenario=None) -> dict[str, Path]:

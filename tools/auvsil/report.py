@@ -26,7 +26,8 @@ from .scenario import ScenarioError, load_scenario
 _UNITS = (("_m", "m"), ("_s", "s"), ("_mps", "m/s"), ("_rad", "rad"))
 _PLOT_TITLES = (("top", "Top view"), ("lateral", "Lateral view along track"),
                 ("timeseries", "Time series"), ("view3d", "3-D view"),
-                ("fls", "Forward-looking sonar"))
+                ("fls", "Forward-looking sonar"),
+                ("navigation", "Navigation error with the filter's 3-sigma band"))
 
 
 def _fmt(v) -> str:

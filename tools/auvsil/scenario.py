@@ -29,7 +29,9 @@ class ScenarioError(ValueError):
 
 _TOP_KEYS = {"name", "description", "terrain", "start", "waypoints", "cas", "current",
              "max_time_s", "seed", "autopilot", "autopilot_priority", "reference_steps",
-             "sensor_profile", "plant", "sonar", "gnc", "nav", "faults"}
+             "sensor_profile", "navigation", "plant", "sonar", "gnc", "nav", "nav_sensors",
+             "faults"}
+NAVIGATION_MODES = ("ideal", "ains")  # docs/navigation.md
 AUTOPILOTS = ("lq_rudder", "lq_torque_alloc", "lq_integral_roll", "feedback_linearization")
 PRIORITIES = ("roll", "pitch_yaw")
 SENSOR_PROFILES = ("config", "ideal", "mild", "fls", "realistic")  # sensors/src/sonar_config.cpp
@@ -83,6 +85,7 @@ class Scenario:
     autopilot: str = "lq_torque_alloc"
     autopilot_priority: str = "roll"
     sensor_profile: str = "config"
+    navigation: str | None = None  # ideal | ains; None: gnc.yaml's navigation.mode
     reference_steps: list[dict] = field(default_factory=list)
     raw: dict = field(default_factory=dict)
 
@@ -256,6 +259,8 @@ def parse_scenario(data: dict, file: Path) -> Scenario:
         autopilot=top.choice("autopilot", "lq_torque_alloc", AUTOPILOTS),
         autopilot_priority=top.choice("autopilot_priority", "roll", PRIORITIES),
         sensor_profile=top.choice("sensor_profile", "config", SENSOR_PROFILES),
+        navigation=(top.choice("navigation", "ideal", NAVIGATION_MODES)
+                    if top.has("navigation") else None),
         reference_steps=steps, raw=copy.deepcopy(data))
 
 

@@ -33,9 +33,26 @@ Scenario load_scenario(const std::string& path) {
   runtime::require_readable_file(path, "scenario file");
   Node top = Node::load_file(path);
   if (!top.is_map()) throw ConfigError(path + ": a scenario must be a YAML map");
-  top.only_keys({"name", "description", "terrain", "start", "waypoints", "cas", "current",
-                 "max_time_s", "seed", "autopilot", "autopilot_priority", "reference_steps",
-                 "sensor_profile", "plant", "sonar", "gnc", "nav", "faults"});
+  top.only_keys({"name",
+                 "description",
+                 "terrain",
+                 "start",
+                 "waypoints",
+                 "cas",
+                 "current",
+                 "max_time_s",
+                 "seed",
+                 "autopilot",
+                 "autopilot_priority",
+                 "reference_steps",
+                 "sensor_profile",
+                 "navigation",
+                 "plant",
+                 "sonar",
+                 "gnc",
+                 "nav",
+                 "nav_sensors",
+                 "faults"});
   Scenario s;
   s.file = fs::absolute(path).lexically_normal().string();
   s.dir = fs::path(s.file).parent_path().string();
@@ -92,6 +109,10 @@ Scenario load_scenario(const std::string& path) {
   s.autopilot_priority = top.choice_or("autopilot_priority", "roll", {"roll", "pitch_yaw"});
   s.sensor_profile =
       top.choice_or("sensor_profile", "config", {"config", "ideal", "mild", "fls", "realistic"});
+  if (top.has("navigation")) s.navigation = top.choice("navigation", {"ideal", "ains"});
+  if (top.has("nav_sensors") && !top.child("nav_sensors").is_map())
+    throw ConfigError(top.where("nav_sensors") +
+                      ": must be a map (keys of sensors/navigation.yaml)");
   if (top.has("reference_steps")) {
     for (const Node& st : top.sequence("reference_steps")) {
       st.only_keys({"t_s", "yaw_deg", "pitch_deg", "roll_deg"});

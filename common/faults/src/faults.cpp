@@ -18,6 +18,8 @@ constexpr std::array<const char*, 5> kSonars = {"vertical_altimeter", "forward_a
 constexpr std::array<const char*, 5> kActuators = {"fin_top", "fin_bottom", "fin_port",
                                                    "fin_starboard", "propeller"};
 constexpr std::array<const char*, 4> kNav = {"nav", "nav_position", "nav_heading", "nav_depth"};
+constexpr std::array<const char*, 5> kNavSensors = {"imu_gyro", "imu_accel", "dvl", "depth_sensor",
+                                                    "heading_sensor"};
 
 template <class A>
 bool in(const A& names, const std::string& s) {
@@ -49,6 +51,11 @@ const Kinds kPropellerKinds = {Kind::kClear, Kind::kDropout, Kind::kStuck,
                                Kind::kBias,  Kind::kNoise,   Kind::kScale};
 const Kinds kNavKinds = {Kind::kClear, Kind::kFreeze};
 const Kinds kNavOffsetKinds = {Kind::kClear, Kind::kBias, Kind::kDrift};
+const Kinds kImuKinds = {Kind::kClear, Kind::kBias, Kind::kNoise, Kind::kScale};
+const Kinds kDvlKinds = {Kind::kClear, Kind::kDropout, Kind::kBias, Kind::kNoise, Kind::kScale};
+const Kinds kDepthSensorKinds = {Kind::kClear, Kind::kDropout, Kind::kBias, Kind::kNoise,
+                                 Kind::kStuck};
+const Kinds kHeadingSensorKinds = {Kind::kClear, Kind::kDropout, Kind::kBias, Kind::kNoise};
 const Kinds kChannelKinds = {Kind::kClear, Kind::kDrop, Kind::kDelay, Kind::kFreeze,
                              Kind::kCorrupt};
 const Kinds kNodeKinds = {Kind::kClear, Kind::kSilent};
@@ -59,6 +66,10 @@ const Kinds* kinds_for(const std::string& target) {
   if (in(kActuators, target)) return &kFinKinds;
   if (target == "nav") return &kNavKinds;
   if (in(kNav, target)) return &kNavOffsetKinds;
+  if (target == "imu_gyro" || target == "imu_accel") return &kImuKinds;
+  if (target == "dvl") return &kDvlKinds;
+  if (target == "depth_sensor") return &kDepthSensorKinds;
+  if (target == "heading_sensor") return &kHeadingSensorKinds;
   std::string a, b;
   if (parse_channel_target(target, a, b)) return &kChannelKinds;
   if (parse_node_target(target, a)) return &kNodeKinds;
@@ -106,6 +117,7 @@ Owner owner_of(const std::string& target) {
   if (in(kSonars, target)) return Owner::kSonar;
   if (in(kActuators, target)) return Owner::kPlant;
   if (in(kNav, target)) return Owner::kGnc;
+  if (in(kNavSensors, target)) return Owner::kNavSensors;
   std::string a, b;
   if (parse_channel_target(target, a, b) || parse_node_target(target, a)) return Owner::kRuntime;
   return Owner::kNone;
@@ -144,6 +156,29 @@ std::string check(const Fault& f) {
   };
   const Owner o = owner_of(f.target);
   const bool propeller = f.target == "propeller";
+  if (o == Owner::kNavSensors) {  // navigation sensors: units by target
+    const bool gyro = f.target == "imu_gyro", accel = f.target == "imu_accel";
+    const bool heading = f.target == "heading_sensor", depth = f.target == "depth_sensor";
+    switch (f.kind) {
+      case Kind::kBias:
+        if (gyro) return range(-0.1, 0.1, "rad/s");
+        if (accel) return range(-10.0, 10.0, "m/s^2");
+        if (heading) return range(-std::numbers::pi, std::numbers::pi, "rad");
+        return depth ? range(-1000.0, 1000.0, "m") : range(-10.0, 10.0, "m/s");
+      case Kind::kNoise:
+        if (gyro || heading)
+          return range(0.0, 1.0, gyro ? "rad/s (standard deviation)" : "rad (standard deviation)");
+        if (accel) return range(0.0, 10.0, "m/s^2 (standard deviation)");
+        return depth ? range(0.0, 100.0, "m (standard deviation)")
+                     : range(0.0, 10.0, "m/s (standard deviation)");
+      case Kind::kScale:
+        return range(0.0, 10.0, "(factor)");
+      case Kind::kStuck:
+        return range(-100.0, 10000.0, "m");
+      default:
+        return "";
+    }
+  }
   switch (f.kind) {
     case Kind::kStuck:
       if (o == Owner::kSonar) return range(0.0, 1000.0, "m");
@@ -189,6 +224,9 @@ std::string describe_targets() {
          "; fins (fin_top, fin_bottom, fin_port, fin_starboard): " + join(kFinKinds) +
          "; propeller: " + join(kPropellerKinds) + "; nav: " + join(kNavKinds) +
          "; nav_position, nav_heading, nav_depth: " + join(kNavOffsetKinds) +
+         "; imu_gyro, imu_accel: " + join(kImuKinds) + "; dvl: " + join(kDvlKinds) +
+         "; depth_sensor: " + join(kDepthSensorKinds) +
+         "; heading_sensor: " + join(kHeadingSensorKinds) +
          "; channel:NAME or channel:NAME@node: " + join(kChannelKinds) +
          "; node:NAME: " + join(kNodeKinds);
 }

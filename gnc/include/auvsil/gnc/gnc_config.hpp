@@ -3,13 +3,30 @@
 
 #include <string>
 
+#include "auvsil/config/scenario.hpp"
 #include "auvsil/config/yaml.hpp"
+#include "auvsil/gnc/ains.hpp"
 #include "auvsil/gnc/autopilot.hpp"
 #include "auvsil/gnc/bottom_follower.hpp"
 #include "auvsil/gnc/guidance.hpp"
 #include "auvsil/gnc/navigation.hpp"
 
 namespace auvsil::gnc {
+
+// Where STATE_EST comes from (docs/navigation.md).
+enum class NavigationMode {
+  kIdeal,  // the truth, optionally with white noise and a bias (thesis 2.3)
+  kAins,   // aided inertial navigation on the navigation sensors (issue 13)
+};
+
+// The filter's own settings (its sensor model comes from config/sensors/navigation.yaml).
+struct AinsTuning {
+  double initial_position_sigma_m = 0.5;
+  double initial_velocity_sigma_mps = 0.1;
+  double initial_attitude_sigma_rad = 0.0087;  // 0.5 deg
+  double gate_chi2_per_dof = 25.0;
+  double max_imu_gap_s = 1.0;
+};
 
 struct GncConfig {
   double u0_mps = 2.0474;
@@ -18,7 +35,9 @@ struct GncConfig {
   double autopilot_ref_max_age_s = 1.0;  // older AUTOPILOT_REF: gnc's own guidance
   double nav_frozen_s = 2.0;             // estimate frozen this long: neutral fins, safe speed
   double safe_speed_mps = 1.0;
-  NavigationConfig navigation;
+  NavigationMode navigation_mode = NavigationMode::kIdeal;
+  NavigationConfig navigation;  // ideal navigation's noise and bias
+  AinsTuning ains;
   LosConfig los;
   AutopilotConfig autopilot;
   Priority priority = Priority::kRoll;
@@ -32,5 +51,10 @@ struct GncConfig {
 GncConfig parse_gnc_config(const config::Node& root);
 // Loads a file and merges `overrides` (a scenario's gnc: block) over it.
 GncConfig load_gnc_config(const std::string& path, const YAML::Node& overrides = YAML::Node());
+
+// The navigation a scenario runs with: its `navigation` key, else its gnc block's
+// navigation.mode, else <config_dir>/gnc/gnc.yaml's. Throws ConfigError on a bad value.
+NavigationMode navigation_mode_for(const config::Scenario& scenario, const std::string& config_dir);
+const char* to_string(NavigationMode mode);
 
 }  // namespace auvsil::gnc

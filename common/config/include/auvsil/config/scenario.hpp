@@ -73,8 +73,11 @@ struct Scenario {
   // Sonar noise preset (sensors/sonar_config.hpp): config (sensors/sonar.yaml as it is) |
   // ideal (the thesis's noise-free sonar) | mild | fls (FLS-class); the `sonar` block wins.
   std::string sensor_profile = "config";
+  // Navigation (docs/navigation.md): ideal (truth, the thesis's) | ains (aided inertial
+  // navigation on the navigation sensors); absent = gnc.yaml's navigation.mode.
+  std::optional<std::string> navigation;
   std::vector<ReferenceStep> reference_steps;
-  // Optional per-process override blocks ("plant", "sonar", "gnc"); absent = empty.
+  // Optional per-process override blocks ("plant", "sonar", "gnc", "nav_sensors"); absent = empty.
   std::optional<Node> block(const std::string& process) const;
 
   YAML::Node raw;  // the whole document

@@ -2,7 +2,8 @@
 // its values make sense, and which faults are active at a simulated time.
 // Pure: the nodes convert fault_t messages into Fault and apply the active ones
 // to what they own (sonar: the five sonars; plant: fins and propeller; gnc:
-// navigation; the node runtime: channels and nodes).
+// navigation; navsensors: IMU, DVL, depth and heading sensors; the node runtime: channels
+// and nodes).
 #pragma once
 
 #include <cstdint>
@@ -33,7 +34,7 @@ enum class Kind : int8_t {
 inline constexpr int kKindCount = 15;
 
 // Who applies a fault.
-enum class Owner { kNone, kSonar, kPlant, kGnc, kRuntime };
+enum class Owner { kNone, kSonar, kPlant, kGnc, kNavSensors, kRuntime };
 
 inline constexpr int64_t kForever = std::numeric_limits<int64_t>::max();
 

@@ -1,0 +1,101 @@
+"""Aided inertial navigation in the closed loop (issue 13, docs/navigation.md): the
+lawn-mower route on the IMU, DVL, depth and attitude sensors alone, scored against the
+truth: horizontal drift within 0.2 % of the distance travelled with bottom lock; with the
+DVL lost for 5 minutes the error grows, stays bounded within the filter's 3 sigma, and the
+outage is reported; the filter's NEES within its 95 % bounds. The 5 km survey
+(lawnmower_5km_ains.yaml, 2700 s) runs with AUVSIL_LONG_TESTS=1; the CI flies the 1.1 km
+variant."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+
+import numpy as np
+import pytest
+from auvsil import faults, metrics
+from auvsil.logs import read_log
+from conftest import BUILD, REPO
+
+SIL = REPO / "tools" / "sil.sh"
+OUT = BUILD / "acceptance"
+ENV = {**os.environ, "AUVSIL_NO_BOOTSTRAP": "1"}
+
+
+def run(scenario: str, name: str, *extra: str):
+    out = OUT / name
+    res = subprocess.run([str(SIL), "run", str(REPO / "config" / "scenarios" / f"{scenario}.yaml"),
+                          "--out", str(out), "--host", *extra], capture_output=True, text=True,
+                         timeout=1200, env=ENV)
+    assert res.returncode == 0, res.stdout + res.stderr
+    return out, json.loads((out / "metrics.json").read_text())
+
+
+def assert_navigated(m, max_drift=0.002):
+    assert m["completed"] and not m["collided"], m["stop_reason"]
+    assert m["nav_mode"] == "ains"
+    assert m["nav_distance_m"] > 1000.0
+    # Horizontal error within 0.2 % of the distance travelled, at the end and at its worst.
+    assert m["nav_horizontal_drift_per_distance"] <= max_drift, m
+    assert m["nav_horizontal_max_error_per_distance"] <= max_drift, m
+    assert m["nav_vertical_error_max_m"] < 0.5  # the depth sensor's bias is 0.05 m (1 sigma)
+
+
+def test_lawnmower_on_aided_inertial_navigation():
+    out, m = run("lawnmower_ains", "lawnmower_ains")
+    assert_navigated(m)
+    # Bottom lock all the way: no DVL gap beyond a few lost pings.
+    assert m["nav_dvl_outage_max_s"] < 2.0
+    assert m["nav_dvl_updates"] > 0.9 * 5 * m["sim_time_s"]
+    # The filter is consistent: NEES (9 dof) inside its two-sided 95 % interval at most
+    # samples, and the error within the filter's 3 sigma nearly always.
+    assert m["nav_nees_in_bounds_fraction"] >= 0.8, m["nav_nees_in_bounds_fraction"]
+    assert m["nav_nees_above_fraction"] <= 0.05, m["nav_nees_above_fraction"]
+    assert m["nav_within_3sigma_fraction"] >= 0.95
+    assert (out / "navigation.png").stat().st_size > 10_000
+    assert "navigation.png" in (out / "report.html").read_text()
+    # The CAS and gnc flew on the estimate: it differs from the truth (it drifts).
+    assert m["nav_horizontal_error_max_m"] > 0.01
+
+
+def test_dvl_lost_for_five_minutes_error_grows_stays_bounded_and_is_reported(tmp_path):
+    flog = tmp_path / "dvl_loss.lcmlog"
+    faults.write_fault_log(flog, [{"t_s": 120, "target": "dvl", "kind": "dropout",
+                                   "duration_s": 300}])
+    out, m = run("lawnmower_ains", "lawnmower_ains_dvl_loss", "--faults", str(flog),
+                 "--no-plots")
+    assert m["completed"] and not m["collided"]
+    assert m["faults_injected"] == 1
+    # Reported: the outage is in the metrics (the filter's time since its last DVL update).
+    assert 299.0 <= m["nav_dvl_outage_max_s"] <= 302.0
+    log = read_log(out / "run.lcmlog")
+    err = metrics.nav_errors(log)
+    nn = metrics.nav_nees(log, err)
+    h = np.hypot(err["north_m"], err["east_m"])
+    t = err["t_s"]
+    before = h[(t > 60) & (t < 120)].max()
+    during = h[(t > 120) & (t < 420)]
+    # The error grows without the DVL ...
+    assert during.max() > 3.0 * before, (before, during.max())
+    # ... and stays bounded: within the filter's 3 sigma (which it reports) and a few metres.
+    s3 = np.hypot(nn["sigma3_m"][:, 0], nn["sigma3_m"][:, 1])
+    k = np.searchsorted(t, nn["t_s"])
+    k = np.minimum(k, len(t) - 1)
+    inside = h[k] <= s3
+    assert inside.mean() >= 0.97, inside.mean()
+    assert during.max() < 20.0
+    # The sigma grows during the outage and shrinks no more once the DVL is back (position
+    # is not observable), while the velocity is corrected again: the error stops growing.
+    s_at = np.interp([119.0, 419.0, 540.0], nn["t_s"], s3)
+    assert s_at[1] > 3.0 * s_at[0]
+    assert s_at[2] < 1.2 * s_at[1]
+
+
+@pytest.mark.skipif(os.environ.get("AUVSIL_LONG_TESTS") != "1",
+                    reason="5 km survey (about 2700 s simulated): AUVSIL_LONG_TESTS=1")
+def test_five_km_lawnmower_drift_within_two_per_mille():
+    _, m = run("lawnmower_5km_ains", "lawnmower_5km_ains", "--no-plots")
+    assert m["nav_distance_m"] > 5000.0
+    assert_navigated(m)
+    assert m["nav_nees_above_fraction"] <= 0.05
