@@ -1,12 +1,13 @@
 # A 5 km lawn-mower survey on the aided inertial navigation (docs/navigation.md, issue 13):
 # five 1 km legs north-south, 100 m apart, 20 m above the flat floor 150 m deep (the grid's
-# edge extends it), bottom lock all the way. The acceptance: horizontal drift at most 0.2 %
+# edge extended), bottom lock all the way. The acceptance: horizontal drift at most 0.2 %
 # of the distance travelled (test/python/test_navigation.py, marked long; the CI runs
 # lawnmower_ains.yaml). About 5.4 km, 2700 s of simulated time.
 name: lawnmower_5km_ains
 navigation: ains
 terrain:
   bottom: terrain/flat_150m.asc
+  outside: extend         # the flat floor beyond the grid's edge
 start: {north_m: -20.0, east_m: 0.0, depth_m: 130.0, heading_deg: 0.0, speed_mps: 2.05}
 waypoints:
   - {north_m: 1000.0, east_m: 0.0, altitude_m: 20.0}

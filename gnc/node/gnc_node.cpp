@@ -419,10 +419,9 @@ class GncNode : public runtime::NodeBase {
     a.sensors.gyro_bias_sigma_radps = spec.imu.gyro_bias_sigma_radps;
     a.sensors.gyro_bias_rw_radps_per_sqrt_s = spec.imu.gyro_bias_rw_radps_per_sqrt_s;
     a.sensors.accel_vrw_mps_per_sqrt_s = spec.imu.accel_vrw_mps_per_sqrt_s;
-    // The accelerometer's scale error acts on gravity like a bias: the initial bias
-    // uncertainty holds both.
-    const double scale_on_g = spec.imu.accel_scale_sigma * sensors::kNavGravityMps2;
-    a.sensors.accel_bias_sigma_mps2 = std::hypot(spec.imu.accel_bias_sigma_mps2, scale_on_g);
+    a.sensors.accel_bias_sigma_mps2 = spec.imu.accel_bias_sigma_mps2;
+    a.sensors.gyro_scale_sigma = spec.imu.gyro_scale_sigma;
+    a.sensors.accel_scale_sigma = spec.imu.accel_scale_sigma;
     a.sensors.accel_bias_rw_mps2_per_sqrt_s = spec.imu.accel_bias_rw_mps2_per_sqrt_s;
     a.sensors.dvl_noise_sigma_mps = std::max(spec.dvl.noise_sigma_mps, 1e-4);
     a.sensors.dvl_scale_sigma = spec.dvl.scale_error_sigma;
@@ -517,13 +516,16 @@ class GncNode : public runtime::NodeBase {
       }
       apply_pending(f, static_cast<int64_t>(std::llround(1e6 * f.state().t_s)));
     }
-    // Published for the tick before this one, like the ideal navigation's truth.
-    const int64_t ref_us = ctx.utime_us - ctx.tick_period_us;
-    const double ahead = 1e-6 * static_cast<double>(ref_us) - f.state().t_s;
-    const bool usable = f.initialised() && !nav_lost_ && ahead <= cfg_.ains.max_imu_gap_s;
+    // The estimate at the filter's own time, the end of the last IMU sample: two ticks
+    // before this step (the IMU's samples reach gnc one tick after the emulator saw the
+    // truth), one tick older than the ideal navigation's. Not extrapolated: the error of
+    // STATE_EST is the one NAV_STATUS's covariance describes.
+    const int64_t ref_us = static_cast<int64_t>(std::llround(1e6 * f.state().t_s));
+    const double age = 1e-6 * static_cast<double>(ctx.utime_us - ctx.tick_period_us - ref_us);
+    const bool usable = f.initialised() && !nav_lost_ && age <= cfg_.ains.max_imu_gap_s;
     if (ctx.due(10.0)) publish_nav_status(f, ref_us, usable);
     if (!usable) return std::nullopt;  // not started, lost, or the IMU stalled: say nothing
-    NavState e = f.nav_state(ahead);
+    NavState e = f.nav_state(0.0);
     for (int i = 0; i < 4; ++i) e.fin_rad[i] = have_cmd_ ? last_cmd_.fin_rad[i] : 0.0;
     e.propeller_rps = have_cmd_ ? last_cmd_.propeller_rps : 0.0;
     e.t_s = ctx.t_s();

@@ -89,6 +89,8 @@ void Ains::initialise(double t_s, const Eigen::Vector3d& position_ned_m,
   p_(kDvlScale, kDvlScale) = s.dvl_scale_sigma * s.dvl_scale_sigma;
   p_(kHeadingBias, kHeadingBias) = s.heading_bias_sigma_rad * s.heading_bias_sigma_rad;
   p_(kDepthBias, kDepthBias) = s.depth_bias_sigma_m * s.depth_bias_sigma_m;
+  p_.block<3, 3>(kGyroScale, kGyroScale) = s.gyro_scale_sigma * s.gyro_scale_sigma * i3;
+  p_.block<3, 3>(kAccelScale, kAccelScale) = s.accel_scale_sigma * s.accel_scale_sigma * i3;
   omega_.setZero();
   force_ = x_.rotation_body_to_ned.transpose() * Eigen::Vector3d(0.0, 0.0, -cfg_.gravity_mps2);
   initialised_ = true;
@@ -119,8 +121,10 @@ bool Ains::propagate(const Eigen::Vector3d& rate_m, const Eigen::Vector3d& force
       dt <= 0.0 || dt > cfg_.max_imu_gap_s)
     return false;
   const auto& s = cfg_.sensors;
-  const Eigen::Vector3d w = rate_m - x_.gyro_bias_radps;
-  const Eigen::Vector3d f = force_m - x_.accel_bias_mps2;
+  const Eigen::Vector3d w =
+      (rate_m - x_.gyro_bias_radps).cwiseQuotient(Eigen::Vector3d::Ones() + x_.gyro_scale);
+  const Eigen::Vector3d f =
+      (force_m - x_.accel_bias_mps2).cwiseQuotient(Eigen::Vector3d::Ones() + x_.accel_scale);
   const Eigen::Matrix3d r0 = x_.rotation_body_to_ned;
   // Strapdown: attitude at the sample's middle for the specific force (constant rate and
   // acceleration over the sample).
@@ -142,6 +146,8 @@ bool Ains::propagate(const Eigen::Vector3d& rate_m, const Eigen::Vector3d& force
   fm.block<3, 3>(kVel, kAtt) = -skew(r_mid * f);
   fm.block<3, 3>(kVel, kAccelBias) = -r_mid;
   fm.block<3, 3>(kAtt, kGyroBias) = -r_mid;
+  fm.block<3, 3>(kVel, kAccelScale) = -r_mid * f.asDiagonal();
+  fm.block<3, 3>(kAtt, kGyroScale) = -r_mid * w.asDiagonal();
   const AinsMatrix fdt = fm * dt;
   const AinsMatrix phi = AinsMatrix::Identity() + fdt + 0.5 * fdt * fdt;
   // White noise densities (isotropic, so the same in NED and body axes).
@@ -189,6 +195,8 @@ void Ains::inject(const AinsVector& dx) {
   x_.dvl_scale += dx(kDvlScale);
   x_.heading_bias_rad += dx(kHeadingBias);
   x_.depth_bias_m += dx(kDepthBias);
+  x_.gyro_scale += dx.segment<3>(kGyroScale);
+  x_.accel_scale += dx.segment<3>(kAccelScale);
   // The reset Jacobian of a global angular error is the identity to first order.
 }
 
@@ -204,6 +212,7 @@ AidingResult Ains::update_dvl(const Eigen::Vector3d& z) {
   h.block<3, 3>(0, kVel) = k * rt;
   h.block<3, 3>(0, kAtt) = k * rt * skew(x_.velocity_ned_mps);
   h.block<3, 3>(0, kGyroBias) = k * skew(l);
+  h.block<3, 3>(0, kGyroScale) = k * skew(l) * omega_.asDiagonal();
   h.block<3, 1>(0, kDvlScale) = v_dvl;
   const Eigen::Matrix3d r =
       s.dvl_noise_sigma_mps * s.dvl_noise_sigma_mps * Eigen::Matrix3d::Identity();

@@ -86,8 +86,9 @@ gnc::AinsConfig tuned(const sensors::NavSensorSpec& s) {
   a.sensors.gyro_bias_sigma_radps = s.imu.gyro_bias_sigma_radps;
   a.sensors.gyro_bias_rw_radps_per_sqrt_s = s.imu.gyro_bias_rw_radps_per_sqrt_s;
   a.sensors.accel_vrw_mps_per_sqrt_s = s.imu.accel_vrw_mps_per_sqrt_s;
-  a.sensors.accel_bias_sigma_mps2 =
-      std::hypot(s.imu.accel_bias_sigma_mps2, s.imu.accel_scale_sigma * sensors::kNavGravityMps2);
+  a.sensors.accel_bias_sigma_mps2 = s.imu.accel_bias_sigma_mps2;
+  a.sensors.gyro_scale_sigma = s.imu.gyro_scale_sigma;
+  a.sensors.accel_scale_sigma = s.imu.accel_scale_sigma;
   a.sensors.accel_bias_rw_mps2_per_sqrt_s = s.imu.accel_bias_rw_mps2_per_sqrt_s;
   a.sensors.dvl_noise_sigma_mps = std::max(s.dvl.noise_sigma_mps, 1e-4);
   a.sensors.dvl_scale_sigma = s.dvl.scale_error_sigma;

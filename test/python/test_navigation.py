@@ -48,10 +48,13 @@ def test_lawnmower_on_aided_inertial_navigation():
     # Bottom lock all the way: no DVL gap beyond a few lost pings.
     assert m["nav_dvl_outage_max_s"] < 2.0
     assert m["nav_dvl_updates"] > 0.9 * 5 * m["sim_time_s"]
-    # The filter is consistent: NEES (9 dof) inside its two-sided 95 % interval at most
-    # samples, and the error within the filter's 3 sigma nearly always.
-    assert m["nav_nees_in_bounds_fraction"] >= 0.8, m["nav_nees_in_bounds_fraction"]
+    # The filter is consistent: never over-confident (NEES, 9 dof, above its 97.5 % bound at
+    # under 5 % of samples) and mostly inside the two-sided 95 % interval; the rest lies
+    # below it because the vehicle starts exactly at the launch point the filter only
+    # knows to 0.5 m (test_ains checks both sides over a Monte Carlo with true start errors).
     assert m["nav_nees_above_fraction"] <= 0.05, m["nav_nees_above_fraction"]
+    assert m["nav_nees_in_bounds_fraction"] >= 0.7, m["nav_nees_in_bounds_fraction"]
+    assert m["nav_nees_mean"] < metrics.NEES_BOUNDS[1]
     assert m["nav_within_3sigma_fraction"] >= 0.95
     assert (out / "navigation.png").stat().st_size > 10_000
     assert "navigation.png" in (out / "report.html").read_text()

@@ -5,13 +5,19 @@
 //
 // Nominal state: position p and velocity v in NED, attitude R (body -> NED), gyro and
 // accelerometer biases b_g, b_a (body), DVL scale error s, heading sensor bias b_psi,
-// depth sensor bias b_d. Error state (18), with R_true = (I + [dtheta x]) R_est (the
-// attitude error a small rotation about the NED axes):
-//   dx = [dp(3) dv(3) dtheta(3) db_g(3) db_a(3) ds db_psi db_d].
+// depth sensor bias b_d, gyro and accelerometer scale errors s_g, s_a (per body axis).
+// Error state (24), with R_true = (I + [dtheta x]) R_est (the attitude error a small
+// rotation about the NED axes):
+//   dx = [dp(3) dv(3) dtheta(3) db_g(3) db_a(3) ds db_psi db_d ds_g(3) ds_a(3)].
+// The IMU measures omega_m = (1 + s_g) omega + b_g + noise (per axis), likewise f_m.
 // Error dynamics (Sola, "Quaternion kinematics for the error-state Kalman filter", 2017,
 // the variant with the angular error in the global frame; no Earth or transport rate):
-//   dp' = dv,  dv' = -[R f x] dtheta - R db_a + w_a,  dtheta' = -R db_g + w_g,
-//   db_g' = w_bg, db_a' = w_ba, and constant ds, db_psi, db_d.
+//   dp' = dv,  dv' = -[R f x] dtheta - R (db_a + diag(f) ds_a) + w_a,
+//   dtheta' = -R (db_g + diag(omega) ds_g) + w_g,
+//   db_g' = w_bg, db_a' = w_ba, and constant ds, db_psi, db_d, ds_g, ds_a.
+// The scale errors matter at a navigation-grade IMU's accuracy: without them the filter
+// was over-confident in pitch after manoeuvres (100 ppm of gravity's share along x is
+// 50 ug at 30 deg pitch, twice the accelerometer's bias stability).
 // The DVL scale, the heading bias and the depth bias are not observable without position
 // fixes; carried as states they make the covariance grow as the true errors do (with the
 // distance travelled), which keeps the filter consistent instead of over-confident.
@@ -26,12 +32,12 @@
 
 namespace auvsil::gnc {
 
-inline constexpr int kAinsStates = 18;
+inline constexpr int kAinsStates = 24;
 using AinsVector = Eigen::Matrix<double, kAinsStates, 1>;
 using AinsMatrix = Eigen::Matrix<double, kAinsStates, kAinsStates>;
 // Offsets of the error-state blocks.
 inline constexpr int kPos = 0, kVel = 3, kAtt = 6, kGyroBias = 9, kAccelBias = 12, kDvlScale = 15,
-                     kHeadingBias = 16, kDepthBias = 17;
+                     kHeadingBias = 16, kDepthBias = 17, kGyroScale = 18, kAccelScale = 21;
 
 // Sensor error figures the filter is tuned with (the datasheets'), SI.
 struct AinsSensorModel {
@@ -39,8 +45,10 @@ struct AinsSensorModel {
   double gyro_bias_sigma_radps = 0.0;
   double gyro_bias_rw_radps_per_sqrt_s = 0.0;
   double accel_vrw_mps_per_sqrt_s = 0.0;
-  double accel_bias_sigma_mps2 = 0.0;  // initial; include what the scale error adds on gravity
+  double accel_bias_sigma_mps2 = 0.0;
   double accel_bias_rw_mps2_per_sqrt_s = 0.0;
+  double gyro_scale_sigma = 0.0;   // [-] per axis, constant over the run
+  double accel_scale_sigma = 0.0;  // [-]
   double dvl_noise_sigma_mps = 0.005;
   double dvl_scale_sigma = 0.0;
   Eigen::Vector3d dvl_position_body_m = Eigen::Vector3d::Zero();
@@ -74,6 +82,8 @@ struct AinsState {
   double dvl_scale = 0.0;
   double heading_bias_rad = 0.0;
   double depth_bias_m = 0.0;
+  Eigen::Vector3d gyro_scale = Eigen::Vector3d::Zero();
+  Eigen::Vector3d accel_scale = Eigen::Vector3d::Zero();
 };
 
 // Outcome of one aiding update.
