@@ -102,3 +102,40 @@ def test_five_km_lawnmower_drift_within_two_per_mille():
     assert m["nav_distance_m"] > 5000.0
     assert_navigated(m)
     assert m["nav_nees_above_fraction"] <= 0.05
+
+
+THESIS = ("rugged_terrain", "rugged_islet", "extreme_terrain", "vertical_obstacle", "level_ice",
+          "varying_ice", "waypoint_in_obstacle")
+
+
+def ains_variant(scenario: str, tmp_path):
+    """The thesis scenario with ``navigation: ains`` (terrain paths made absolute)."""
+    import yaml
+
+    src = REPO / "config" / "scenarios" / f"{scenario}.yaml"
+    doc = yaml.safe_load(src.read_text())
+    for key in ("bottom", "ice"):
+        if key in doc["terrain"]:
+            doc["terrain"][key] = str(src.parent / doc["terrain"][key])
+    doc["navigation"] = "ains"
+    out = tmp_path / f"{scenario}_ains.yaml"
+    out.write_text(yaml.safe_dump(doc))
+    return out
+
+
+@pytest.mark.skipif(os.environ.get("AUVSIL_LONG_TESTS") != "1",
+                    reason="the seven thesis scenarios again (about 3 min): AUVSIL_LONG_TESTS=1")
+@pytest.mark.parametrize("scenario", THESIS)
+def test_thesis_scenarios_pass_on_aided_inertial_navigation(scenario, tmp_path):
+    # The acceptance of test_scenarios.py (safe and complete) with gnc and the CAS on the
+    # filter's estimate; the DVL loses lock over the steep slopes and under the climbs.
+    out = OUT / f"{scenario}_ains"
+    res = subprocess.run([str(SIL), "run", str(ains_variant(scenario, tmp_path)), "--out",
+                          str(out), "--host", "--no-plots"], capture_output=True, text=True,
+                         timeout=1200, env=ENV)
+    assert res.returncode == 0, res.stdout + res.stderr
+    m = json.loads((out / "metrics.json").read_text())
+    assert m["nav_mode"] == "ains"
+    assert m["completed"] and not m["collided"], m["stop_reason"]
+    assert m["critical_violation_s"] == 0.0 and m["min_clearance_m"] >= 10.0
+    assert m["nav_nees_above_fraction"] <= 0.05
