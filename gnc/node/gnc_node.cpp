@@ -516,6 +516,14 @@ class GncNode : public runtime::NodeBase {
       }
       apply_pending(f, static_cast<int64_t>(std::llround(1e6 * f.state().t_s)));
     }
+    // Aiding waits for the IMU at most kMaxPending readings (an IMU outage): the oldest go.
+    constexpr size_t kMaxPending = 500;
+    if (nav_lost_) pending_.clear();
+    if (pending_.size() > kMaxPending) {
+      rejected_updates_ += static_cast<int32_t>(pending_.size() - kMaxPending);
+      pending_.erase(pending_.begin(),
+                     pending_.begin() + static_cast<std::ptrdiff_t>(pending_.size() - kMaxPending));
+    }
     // The estimate at the filter's own time, the end of the last IMU sample: two ticks
     // before this step (the IMU's samples reach gnc one tick after the emulator saw the
     // truth), one tick older than the ideal navigation's. Not extrapolated: the error of

@@ -56,3 +56,17 @@ def test_bad_scenario_is_refused_with_file_and_key(name, tmp_path):
     res = run(BIN / name, "--scenario", bad, "--url", "memq://")
     assert res.returncode == 2, res.stderr
     assert "bad.yaml" in res.stderr and "depth_m" in res.stderr
+
+
+def test_navigation_mode_and_sensor_block_are_checked(tmp_path):
+    # gnc refuses an unknown --navigation; navsensors a bad figure of the scenario's
+    # nav_sensors block, naming the key (docs/navigation.md).
+    scen = REPO / "config" / "scenarios" / "lawnmower_ains.yaml"
+    res = run(BIN / "auvsil_gnc", "--scenario", scen, "--navigation", "kalman", "--url", "memq://")
+    assert res.returncode == 2 and "--navigation must be ideal or ains" in res.stderr
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(scen.read_text() + "nav_sensors: {dvl: {noise_sigma_mps: -1}}\n")
+    (tmp_path / "terrain").symlink_to(REPO / "config" / "scenarios" / "terrain")
+    res = run(BIN / "auvsil_navsensors", "--scenario", bad, "--url", "memq://")
+    assert res.returncode == 2, res.stderr
+    assert "noise_sigma_mps" in res.stderr and "nav_sensors" in res.stderr

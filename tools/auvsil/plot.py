@@ -460,6 +460,8 @@ def plot_navigation(rd: RunData, path: Path) -> bool:
         ax.fill_between(nn["t_s"], -nn["sigma3_m"][:, k], nn["sigma3_m"][:, k], color="C0",
                         alpha=0.25, lw=0, label="filter 3-sigma")
         ax.plot(t, err[key][idx], "C3", lw=0.9, label="truth - estimate")
+        lim = 1.2 * max(float(np.max(nn["sigma3_m"][:, k])), float(np.max(np.abs(err[key]))))
+        ax.set_ylim(-lim, lim)
         ax.set_ylabel(f"{name} error [m]")
         ax.grid(alpha=0.3)
     axes[0].legend(loc="upper left", fontsize=8)
