@@ -7,7 +7,8 @@ import subprocess
 import pytest
 from conftest import BIN, REPO
 
-NODES = ["auvsil_plant", "auvsil_sonar", "auvsil_gnc", "auvsil_cas", "auvsil_testnode"]
+NODES = ["auvsil_plant", "auvsil_sonar", "auvsil_navsensors", "auvsil_gnc", "auvsil_cas",
+         "auvsil_testnode"]
 
 
 def run(*args, timeout=30):
@@ -45,7 +46,8 @@ def test_bus_with_ttl_or_other_provider_is_refused(url):
     assert "ttl" in res.stderr or "only udpm" in res.stderr
 
 
-@pytest.mark.parametrize("name", ["auvsil_plant", "auvsil_sonar", "auvsil_gnc", "auvsil_cas"])
+@pytest.mark.parametrize("name", ["auvsil_plant", "auvsil_sonar", "auvsil_navsensors",
+                                  "auvsil_gnc", "auvsil_cas"])
 def test_bad_scenario_is_refused_with_file_and_key(name, tmp_path):
     bad = tmp_path / "bad.yaml"
     src = (REPO / "config" / "scenarios" / "smoke_flat.yaml").read_text()
@@ -54,3 +56,17 @@ def test_bad_scenario_is_refused_with_file_and_key(name, tmp_path):
     res = run(BIN / name, "--scenario", bad, "--url", "memq://")
     assert res.returncode == 2, res.stderr
     assert "bad.yaml" in res.stderr and "depth_m" in res.stderr
+
+
+def test_navigation_mode_and_sensor_block_are_checked(tmp_path):
+    # gnc refuses an unknown --navigation; navsensors a bad figure of the scenario's
+    # nav_sensors block, naming the key (docs/navigation.md).
+    scen = REPO / "config" / "scenarios" / "lawnmower_ains.yaml"
+    res = run(BIN / "auvsil_gnc", "--scenario", scen, "--navigation", "kalman", "--url", "memq://")
+    assert res.returncode == 2 and "--navigation must be ideal or ains" in res.stderr
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(scen.read_text() + "nav_sensors: {dvl: {noise_sigma_mps: -1}}\n")
+    (tmp_path / "terrain").symlink_to(REPO / "config" / "scenarios" / "terrain")
+    res = run(BIN / "auvsil_navsensors", "--scenario", bad, "--url", "memq://")
+    assert res.returncode == 2, res.stderr
+    assert "noise_sigma_mps" in res.stderr and "nav_sensors" in res.stderr
