@@ -27,6 +27,7 @@ CLI (regenerates the committed grids of config/scenarios/terrain)::
     python -m auvsil.terrain all --out config/scenarios/terrain
     python -m auvsil.terrain rugged --seed 3 --out /tmp/t
     python -m auvsil.terrain check config/scenarios/terrain/rugged_terrain_bottom.asc
+    python -m auvsil.terrain import chart.nc --origin 48.5,-123.3 --out DIR   # auvsil.charts
 
 ``generate_files(generator, out_dir, seed)`` expands a scenario's
 ``terrain.generator`` block (``family`` plus the family's keyword arguments,
@@ -503,14 +504,21 @@ def describe(grid: Grid) -> dict:
 
 
 def main(argv=None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if argv and argv[0] in ("import", "ice-profile"):  # real charts: auvsil.charts
+        from .charts import main as charts_main
+
+        return charts_main(argv)
     p = argparse.ArgumentParser(
         prog="python -m auvsil.terrain",
-        description="Seeded terrain/ice grids (ESRI ASCII) for the thesis's scenario families.",
+        description="Seeded terrain/ice grids (ESRI ASCII) for the thesis's scenario families. "
+        "'import SRC ...' and 'ice-profile TRACK ...' read real charts (see "
+        "'python -m auvsil.terrain import --help', docs/charts.md).",
     )
     p.add_argument(
         "what",
         help="a family (" + ", ".join(FAMILIES) + "), 'all' (the committed "
-        "scenario grids) or 'check FILE...' (print grid statistics)",
+        "scenario grids), 'check FILE...' (print grid statistics), 'import' or 'ice-profile'",
     )
     p.add_argument("files", nargs="*", help="grids for 'check'")
     p.add_argument("--seed", type=int, default=1, help="random seed (default 1)")
