@@ -67,7 +67,8 @@ new_url() {
   echo "udpm://239.255.76.$((RANDOM % 254 + 1)):$(((RANDOM % 20000 + 10000) * 2))?ttl=0"
 }
 
-# Reads name, max_time_s and cas.enabled from a scenario file (validated fully by the nodes).
+# Reads name, max_time_s, cas.enabled or geographic (lat/lon positions) from a scenario
+# file (validated fully by the nodes).
 scenario_field() {
   "$PY" - "$1" "$2" <<'EOF'
 import sys, yaml
@@ -84,6 +85,10 @@ elif key == "max_time_s":
     print(doc.get("max_time_s", 600))
 elif key == "cas_enabled":
     print("false" if (doc.get("cas") or {}).get("enabled", True) is False else "true")
+elif key == "geographic":
+    items = [doc.get("start")] + list(doc.get("waypoints") or [])
+    print("true" if any(isinstance(i, dict) and ("lat_deg" in i or "lon_deg" in i)
+                        for i in items) else "false")
 EOF
 }
 
@@ -196,6 +201,14 @@ cmd_run() {
   mkdir -p "$out/logs" || die "run: cannot create $out"
   out=$(cd "$out" && pwd)
   rm -f "$out/run.lcmlog" "$out/metrics.json" "$out/clock.json"
+  # A scenario with lat_deg/lon_deg positions: the nodes read its metric copy in the run
+  # folder (python -m auvsil.scenario resolve, the local frame of docs/charts.md).
+  if [[ $(scenario_field "$scenario" geographic) == true ]]; then
+    local resolved
+    resolved=$("$PY" -m auvsil.scenario resolve "$scenario" --out "$out/scenario.yaml" 2>&1) ||
+      die "run: ${resolved#error: }"
+    scenario="$out/scenario.yaml"
+  fi
 
   trap on_signal INT TERM
   local wall_start

@@ -237,10 +237,39 @@ def plot_top(rd: RunData, path: Path):
             fig.set_size_inches(8.0 * wx / wy + 2.5, 8.0)
         else:
             fig.set_size_inches(10.5, 9.0 * wy / wx + 1.0)
+    _geographic_axes(rd, ax)
     ax.set_title(f"{_title(rd)}: top view")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def _geographic_axes(rd: RunData, ax):
+    """Latitude and longitude on the top and right axes of a scenario with an origin, along
+    the map's centre lines (the local transverse Mercator frame of auvsil.charts)."""
+    origin = getattr(rd.scenario, "origin", None)
+    if not origin:
+        return
+    from .charts import LocalFrame
+
+    frame = LocalFrame(*origin)
+    n_mid, e_mid = float(np.mean(ax.get_ylim())), float(np.mean(ax.get_xlim()))
+
+    def lon_of(e):
+        return frame.to_geographic(np.full(np.shape(e), n_mid), e)[1]
+
+    def e_of(lon):
+        return frame.to_local(np.full(np.shape(lon), frame.to_geographic(n_mid, e_mid)[0]),
+                              lon)[1]
+
+    def lat_of(n):
+        return frame.to_geographic(n, np.full(np.shape(n), e_mid))[0]
+
+    def n_of(lat):
+        return frame.to_local(lat, np.full(np.shape(lat), frame.to_geographic(n_mid, e_mid)[1]))[0]
+
+    ax.secondary_xaxis("top", functions=(lon_of, e_of)).set_xlabel("longitude [deg]")
+    ax.secondary_yaxis("right", functions=(lat_of, n_of)).set_ylabel("latitude [deg]")
 
 
 def _title(rd: RunData) -> str:

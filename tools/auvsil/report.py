@@ -115,12 +115,24 @@ def write_run_report(run_dir, log_path=None, scenario=None, wall_time_s=None,
     if scenario is not None and not hasattr(scenario, "cas"):
         scenario = load_scenario(scenario)
     log = read_log(log_path)
-    m = compute_metrics(log, scenario, wall_time_s, participants)
+    m = with_origin(compute_metrics(log, scenario, wall_time_s, participants), scenario)
     run_dir.mkdir(parents=True, exist_ok=True)
     (run_dir / "metrics.json").write_text(to_json(m) + "\n")
     written = make_plots(log, run_dir, scenario) if plots else {}
     write_report_html(run_dir, m, written, str(log_path))
     return m
+
+
+def with_origin(metrics: dict, scenario) -> dict:
+    """Adds ``origin`` (lat_deg, lon_deg and the local frame, docs/charts.md) to the metrics
+    of a scenario that has one."""
+    origin = getattr(scenario, "origin", None)
+    if origin:
+        from .charts import LocalFrame
+
+        metrics["origin"] = {"lat_deg": origin[0], "lon_deg": origin[1],
+                             "frame": LocalFrame(*origin).proj4}
+    return metrics
 
 
 def write_report_html(out_dir, metrics: dict, plots: dict, log_path: str = "") -> Path:
@@ -154,7 +166,7 @@ def main(argv=None) -> int:
                                  participants=parts)
         else:
             sc = load_scenario(a.scenario) if a.scenario else None
-            m = compute_metrics(read_log(a.log), sc, a.wall_time, parts)
+            m = with_origin(compute_metrics(read_log(a.log), sc, a.wall_time, parts), sc)
     except (LogError, ScenarioError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2

@@ -29,7 +29,7 @@ class ScenarioError(ValueError):
 
 _TOP_KEYS = {"name", "description", "terrain", "start", "waypoints", "cas", "current",
              "max_time_s", "seed", "autopilot", "autopilot_priority", "reference_steps",
-             "sensor_profile", "plant", "sonar", "gnc", "nav", "faults"}
+             "sensor_profile", "plant", "sonar", "gnc", "nav", "faults", "origin"}
 AUTOPILOTS = ("lq_rudder", "lq_torque_alloc", "lq_integral_roll", "feedback_linearization")
 PRIORITIES = ("roll", "pitch_yaw")
 SENSOR_PROFILES = ("config", "ideal", "mild", "fls", "realistic")  # sensors/src/sonar_config.cpp
@@ -85,6 +85,7 @@ class Scenario:
     sensor_profile: str = "config"
     reference_steps: list[dict] = field(default_factory=list)
     raw: dict = field(default_factory=dict)
+    origin: tuple[float, float] | None = None  # (lat_deg, lon_deg) of north_m = east_m = 0
 
     @property
     def dir(self) -> Path:
@@ -200,9 +201,11 @@ def parse_scenario(data: dict, file: Path) -> Scenario:
     if t.has("ice"):
         terrain.ice = t.path("ice", file.parent)
 
+    origin = _origin(top)
     s = top.child("start")
-    s.only({"north_m", "east_m", "depth_m", "heading_deg", "speed_mps"})
-    start = Start(s.number("north_m", -1e6, 1e6), s.number("east_m", -1e6, 1e6),
+    s.only({"north_m", "east_m", "depth_m", "heading_deg", "speed_mps", "lat_deg", "lon_deg"})
+    north, east = _position(s, origin)
+    start = Start(north, east,
                   s.number("depth_m", 0.0, 1000.0),
                   math.radians(s.number("heading_deg", -360.0, 360.0, 0.0)),
                   s.number("speed_mps", 0.0, 3.0, 0.0))
@@ -215,9 +218,8 @@ def parse_scenario(data: dict, file: Path) -> Scenario:
         if not isinstance(w, dict):
             raise top.err(f"waypoints[{i}]", "must be a map")
         n = _Node(w, file, f"waypoints[{i}]")
-        n.only({"north_m", "east_m", "altitude_m"})
-        wps.append(Waypoint(n.number("north_m", -1e6, 1e6), n.number("east_m", -1e6, 1e6),
-                            n.number("altitude_m", 1.0, 200.0)))
+        n.only({"north_m", "east_m", "altitude_m", "lat_deg", "lon_deg"})
+        wps.append(Waypoint(*_position(n, origin), n.number("altitude_m", 1.0, 200.0)))
     if not wps and not top.has("reference_steps"):
         raise top.err("waypoints", "a mission needs at least one waypoint")
 
@@ -256,7 +258,38 @@ def parse_scenario(data: dict, file: Path) -> Scenario:
         autopilot=top.choice("autopilot", "lq_torque_alloc", AUTOPILOTS),
         autopilot_priority=top.choice("autopilot_priority", "roll", PRIORITIES),
         sensor_profile=top.choice("sensor_profile", "config", SENSOR_PROFILES),
-        reference_steps=steps, raw=copy.deepcopy(data))
+        reference_steps=steps, raw=copy.deepcopy(data), origin=origin)
+
+
+def _origin(top: _Node) -> tuple[float, float] | None:
+    """The scenario's ``origin`` (lat_deg, lon_deg): the geographic position of north_m =
+    east_m = 0 in the local frame of auvsil.charts.LocalFrame."""
+    o = top.child("origin", required=False)
+    if o is None:
+        return None
+    o.only({"lat_deg", "lon_deg"})
+    return o.number("lat_deg", -85.0, 85.0), o.number("lon_deg", -180.0, 360.0)
+
+
+def _position(n: _Node, origin) -> tuple[float, float]:
+    """north_m, east_m of a start or waypoint given in metres or as lat_deg/lon_deg."""
+    geo = n.has("lat_deg") or n.has("lon_deg")
+    if not geo:
+        return n.number("north_m", -1e6, 1e6), n.number("east_m", -1e6, 1e6)
+    for k in ("north_m", "east_m"):
+        if n.has(k):
+            raise n.err(k, "give north_m/east_m or lat_deg/lon_deg, not both")
+    if origin is None:
+        raise n.err("lat_deg", "a geographic position needs the scenario's origin "
+                               "(origin: {lat_deg: .., lon_deg: ..})")
+    lat, lon = n.number("lat_deg", -85.0, 85.0), n.number("lon_deg", -180.0, 360.0)
+    from .charts import LocalFrame
+
+    north, east = LocalFrame(*origin).to_local(lat, lon)
+    north, east = float(north), float(east)
+    if not (abs(north) <= 1e6 and abs(east) <= 1e6):
+        raise n.err("lat_deg", f"{lat:g}, {lon:g} lies more than 1000 km from the origin")
+    return north, east
 
 
 def load_scenario(path) -> Scenario:
@@ -531,3 +564,158 @@ def expand_generator(generator: dict, out_dir, seed: int) -> dict:
     if isinstance(res, (tuple, list)):
         return {"bottom": Path(res[0]), "ice": Path(res[1]) if len(res) > 1 and res[1] else None}
     return {"bottom": Path(res), "ice": None}
+
+
+# ---------------------------------------------------------------------------
+# Geographic scenarios: resolved to metres for the nodes, missions from CSV
+
+
+def is_geographic(data) -> bool:
+    """True when a scenario mapping gives a start or waypoint in lat_deg/lon_deg."""
+    if not isinstance(data, dict):
+        return False
+    items = [data.get("start")] + list(data.get("waypoints") or [])
+    return any(isinstance(i, dict) and ("lat_deg" in i or "lon_deg" in i) for i in items)
+
+
+def resolve_scenario(path, out) -> Path:
+    """Writes the scenario at ``path`` as the C++ nodes read it: lat_deg/lon_deg replaced by
+    north_m/east_m (millimetres, auvsil.charts.LocalFrame of the scenario's origin, which
+    stays in the file) and file paths made absolute, so the copy may live anywhere (the run
+    folder). Returns ``out``."""
+    sc = load_scenario(path)
+    data = copy.deepcopy(sc.raw)
+    start = data["start"]
+    for k in ("lat_deg", "lon_deg"):
+        start.pop(k, None)
+    start["north_m"], start["east_m"] = round(sc.start.north_m, 3), round(sc.start.east_m, 3)
+    for w, wp in zip(data.get("waypoints") or [], sc.waypoints, strict=True):
+        for k in ("lat_deg", "lon_deg"):
+            w.pop(k, None)
+        w["north_m"], w["east_m"] = round(wp.north_m, 3), round(wp.east_m, 3)
+    t = data["terrain"]
+    for key, p in (("bottom", sc.terrain.bottom), ("ice", sc.terrain.ice)):
+        if p is not None:
+            t[key] = str(p)
+    if "name" not in data:
+        data["name"] = sc.name
+    out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(f"# {sc.file} resolved to metres by python -m auvsil.scenario resolve\n"
+                   + yaml.safe_dump(data, sort_keys=False))
+    return out
+
+
+_CSV_COLUMNS = {"lat": ("lat", "lat_deg", "latitude"), "lon": ("lon", "lon_deg", "longitude"),
+                "alt": ("alt", "altitude", "altitude_m", "alt_m"),
+                "depth": ("depth", "depth_m")}
+
+
+def mission_from_csv(path, bottom=None, origin=None) -> list[dict]:
+    """Scenario waypoints (lat_deg, lon_deg, altitude_m) of a plain CSV mission with a header
+    of lat, lon and altitude (metres above the bottom), or lat, lon and depth (metres below
+    the surface: converted to an altitude over ``bottom``, an .asc grid in the frame of
+    ``origin``). Raises ScenarioError naming the file, the line and the column."""
+    import csv
+
+    path = Path(path)
+    try:
+        lines = [ln for ln in path.read_text().splitlines()
+                 if ln.strip() and not ln.lstrip().startswith("#")]
+    except (OSError, UnicodeDecodeError) as e:
+        raise ScenarioError(f"{path}: cannot be read: {e}") from None
+    rows = list(csv.reader(lines))
+    if len(rows) < 2:
+        raise ScenarioError(f"{path}: a mission needs a header line and at least one waypoint")
+    head = [h.strip().lower() for h in rows[0]]
+    col = {k: next((i for i, h in enumerate(head) if h in names), None)
+           for k, names in _CSV_COLUMNS.items()}
+    for k in ("lat", "lon"):
+        if col[k] is None:
+            raise ScenarioError(f"{path}:1: no {k} column (one of {', '.join(_CSV_COLUMNS[k])})")
+    if (col["alt"] is None) == (col["depth"] is None):
+        raise ScenarioError(f"{path}:1: give one of an altitude column (altitude_m: above the "
+                            "bottom) or a depth column (depth_m)")
+    grid = frame = None
+    if col["depth"] is not None:
+        if bottom is None or origin is None:
+            raise ScenarioError(f"{path}: depth column: converting depths to the altitudes a "
+                                "waypoint holds needs the bottom grid and the origin "
+                                "(--bottom FILE --origin LAT,LON)")
+        from .charts import LocalFrame
+
+        grid, frame = read_asc(bottom), LocalFrame(*origin)
+    out = []
+    for lineno, r in enumerate(rows[1:], 2):
+        try:
+            lat = float(r[col["lat"]])
+            lon = float(r[col["lon"]])
+            v = float(r[col["alt"] if col["depth"] is None else col["depth"]])
+        except (ValueError, IndexError):
+            raise ScenarioError(f"{path}:{lineno}: not a number in the lat, lon or "
+                                f"altitude/depth column: {r}") from None
+        if not (math.isfinite(lat) and math.isfinite(lon) and math.isfinite(v)):
+            raise ScenarioError(f"{path}:{lineno}: a value is not finite: {r}")
+        if not (-85.0 <= lat <= 85.0 and -180.0 <= lon <= 360.0):
+            raise ScenarioError(f"{path}:{lineno}: lat {lat:g}, lon {lon:g} out of range")
+        if grid is not None:
+            n, e = frame.to_local(lat, lon)
+            z = float(grid.sample(float(n), float(e)))
+            if not math.isfinite(z):
+                raise ScenarioError(f"{path}:{lineno}: waypoint outside the bottom grid {bottom}")
+            alt = -z - v
+        else:
+            alt = v
+        if not 1.0 <= alt <= 200.0:
+            raise ScenarioError(f"{path}:{lineno}: altitude {alt:.1f} m outside [1, 200] m"
+                                + (f" (depth {v:g} m over a bottom at {-z:.1f} m)"
+                                   if grid is not None else ""))
+        out.append({"lat_deg": lat, "lon_deg": lon, "altitude_m": round(alt, 2)})
+    return out
+
+
+def main(argv=None) -> int:
+    import argparse
+    import sys
+
+    ap = argparse.ArgumentParser(prog="python -m auvsil.scenario",
+                                 description="Scenario tools: check, resolve geographic "
+                                             "positions to metres, import CSV missions.")
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    c = sub.add_parser("check", help="validate a scenario (as the nodes do)")
+    c.add_argument("scenario")
+    r = sub.add_parser("resolve", help="write the scenario in metres (lat_deg/lon_deg -> "
+                                       "north_m/east_m, absolute paths) for the nodes")
+    r.add_argument("scenario")
+    r.add_argument("--out", required=True, help="the resolved scenario file")
+    m = sub.add_parser("mission-csv", help="scenario waypoints (YAML) of a CSV of lat, lon and "
+                                           "altitude_m or depth_m")
+    m.add_argument("csv")
+    m.add_argument("--bottom", help="bottom .asc grid (needed for a depth column)")
+    m.add_argument("--origin", help="LAT,LON of the grid's local frame (with --bottom)")
+    a = ap.parse_args(argv)
+    try:
+        if a.cmd == "check":
+            sc = load_scenario(a.scenario)
+            print(f"{sc.file}: ok ({len(sc.waypoints)} waypoints"
+                  + (f", origin {sc.origin[0]:g}, {sc.origin[1]:g}" if sc.origin else "") + ")")
+        elif a.cmd == "resolve":
+            print(resolve_scenario(a.scenario, a.out))
+        else:
+            origin = None
+            if a.origin:
+                try:
+                    lat, lon = (float(v) for v in a.origin.split(","))
+                except ValueError:
+                    raise ScenarioError(f"--origin {a.origin!r}: give LAT,LON") from None
+                origin = (lat, lon)
+            wps = mission_from_csv(a.csv, a.bottom, origin)
+            print(yaml.safe_dump({"waypoints": wps}, sort_keys=False), end="")
+    except ScenarioError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -21,6 +21,19 @@ std::string resolve(const Node& node, const std::string& key, const std::string&
     throw ConfigError(node.where(key) + ": file " + p.string() + " does not exist");
   return p.string();
 }
+
+// Latitude/longitude positions are resolved to north_m/east_m by the Python launcher
+// (python -m auvsil.scenario resolve, as tools/sil.sh does) with pyproj, like the chart
+// importer: the nodes read metres only.
+void refuse_geographic(const Node& node) {
+  for (const char* key : {"lat_deg", "lon_deg"}) {
+    if (node.has(key))
+      throw ConfigError(node.where(key) +
+                        ": a geographic position; resolve the scenario to metres first "
+                        "(python -m auvsil.scenario resolve SCENARIO --out FILE; tools/sil.sh "
+                        "does it)");
+  }
+}
 }  // namespace
 
 std::optional<Node> Scenario::block(const std::string& process) const {
@@ -35,7 +48,7 @@ Scenario load_scenario(const std::string& path) {
   if (!top.is_map()) throw ConfigError(path + ": a scenario must be a YAML map");
   top.only_keys({"name", "description", "terrain", "start", "waypoints", "cas", "current",
                  "max_time_s", "seed", "autopilot", "autopilot_priority", "reference_steps",
-                 "sensor_profile", "plant", "sonar", "gnc", "nav", "faults"});
+                 "sensor_profile", "plant", "sonar", "gnc", "nav", "faults", "origin"});
   Scenario s;
   s.file = fs::absolute(path).lexically_normal().string();
   s.dir = fs::path(s.file).parent_path().string();
@@ -53,6 +66,7 @@ Scenario load_scenario(const std::string& path) {
   if (terrain.has("ice")) s.terrain.ice_path = resolve(terrain, "ice", s.dir);
 
   Node start = top.child("start");
+  refuse_geographic(start);
   start.only_keys({"north_m", "east_m", "depth_m", "heading_deg", "speed_mps"});
   s.start.north_m = start.number("north_m", -1e6, 1e6);
   s.start.east_m = start.number("east_m", -1e6, 1e6);
@@ -61,6 +75,7 @@ Scenario load_scenario(const std::string& path) {
   s.start.speed_mps = start.number_or("speed_mps", 0.0, 0.0, 3.0);
 
   for (const Node& wp : top.sequence("waypoints")) {
+    refuse_geographic(wp);
     wp.only_keys({"north_m", "east_m", "altitude_m"});
     s.waypoints.push_back({wp.number("north_m", -1e6, 1e6), wp.number("east_m", -1e6, 1e6),
                            wp.number("altitude_m", 1.0, 200.0)});
