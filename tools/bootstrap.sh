@@ -31,6 +31,7 @@ APT_PACKAGES=(
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   libglib2.0-0 default-jdk-headless
   python3 python3-venv clang-format
+  chromium  # headless, for the test that opens the run report's 3-D viewer
 )
 missing=()
 for p in "${APT_PACKAGES[@]}"; do

@@ -11,7 +11,9 @@ table and these plots on one page):
   follower) marks where those modes start;
 - ``timeseries.png``: altitude, depth, pitch, heading, fins, clearance, CAS mode;
 - ``view3d.png``: 3-D view of the terrain and the path;
-- ``fls.png``: contact sheet of FLS images (FLS_IMAGE carries PNG pictures).
+- ``fls.png``: contact sheet of FLS images (FLS_IMAGE carries PNG pictures);
+- ``view3d.html``: the interactive 3-D view (auvsil.viewer: terrain, ice, path by CAS
+  mode, FLS fans over time), self-contained, opened from disk.
 
 A plot whose data is missing from the log is skipped. The scenario (terrain,
 waypoints, critical distance) comes from ``--scenario``, else from
@@ -496,6 +498,13 @@ def make_plots(log, out_dir, scenario=None) -> dict[str, Path]:
             continue
         if ok is not False:
             written[name] = p
+    if len(rd.t) >= 2:  # the interactive 3-D view (auvsil.viewer), linked from the report
+        try:
+            from .viewer import write_viewer
+
+            written["viewer"] = write_viewer(log, out / "view3d.html", scenario)
+        except Exception as e:  # noqa: BLE001 - the PNGs stand without it
+            print(f"warning: 3-D viewer failed: {type(e).__name__}: {e}", file=sys.stderr)
     return written
 
 

@@ -5,7 +5,8 @@
 prints the metrics of DESIGN.md (see ``auvsil.metrics``) as JSON. With ``--out DIR``
 it also writes ``DIR/metrics.json``, the plots (``DIR/*.png``) and
 ``DIR/report.html`` (metrics table and plots on one page, relative image paths:
-open the file in a browser, no server). ``write_run_report(run_dir, ...)`` does
+open the file in a browser, no server) with a link to ``DIR/view3d.html``, the interactive
+3-D view (auvsil.viewer). ``write_run_report(run_dir, ...)`` does
 the same from Python (the launcher calls it after a run).
 
 Exit status: 0 when the log was read, 2 when it could not be (message on stderr).
@@ -75,6 +76,12 @@ def render_html(metrics: dict, plots: dict[str, str], title: str, log_path: str 
             src = html.escape(plots[name])
             figs.append(f"<figure><a href='{src}'><img src='{src}' alt='{label}'></a>"
                         f"<figcaption>{label}</figcaption></figure>")
+    viewer = ""
+    if "viewer" in plots:
+        src = html.escape(plots["viewer"])
+        viewer = (f"<p class='viewer'><a href='{src}'>Interactive 3-D view</a>: terrain, ice, "
+                  "the path coloured by CAS mode and the FLS fans over time (one self-contained "
+                  "file, opened from disk).</p>")
     t = html.escape(title)
     return f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>auvsil run: {t}</title>
@@ -94,6 +101,7 @@ figcaption {{ color: #444; }}
 <table>{''.join(rows)}</table>
 <p>Definitions: docs/metrics.md in the repository.</p>
 <h2>Plots</h2>
+{viewer}
 {''.join(figs) or '<p>No plots (the log lacks vehicle states).</p>'}
 </body></html>
 """
