@@ -150,3 +150,19 @@ def test_real_chart_flown_with_the_cas(tmp_path):
     truth = log["STATE_TRUTH"]
     assert truth.depth_m.max() - truth.depth_m.min() > 90.0  # it climbed with the bottom
     assert (out / "report.html").exists()
+
+
+@pytest.mark.skipif(not (BIN / "auvsil_host").exists(), reason="auvsil_host not built")
+def test_sil_refuses_a_geographic_scenario_without_origin(tmp_path):
+    data = yaml.safe_load(SCENARIO.read_text())
+    del data["origin"]
+    data["terrain"]["bottom"] = str(REPO / "config/scenarios/terrain/salish_strait_bottom.asc")
+    bad = tmp_path / "no_origin.yaml"
+    bad.write_text(yaml.safe_dump(data))
+    env = {**os.environ, "AUVSIL_NO_BOOTSTRAP": "1"}
+    res = subprocess.run([str(REPO / "tools" / "sil.sh"), "run", str(bad), "--host", "--out",
+                          str(tmp_path / "run")], capture_output=True, text=True, timeout=120,
+                         env=env)
+    assert res.returncode == 2, res.stdout + res.stderr
+    assert "start.lat_deg" in res.stderr and "origin" in res.stderr
+    assert not (tmp_path / "run" / "metrics.json").exists()

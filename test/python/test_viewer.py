@@ -7,6 +7,7 @@ import os
 import re
 import shutil
 import subprocess
+import sys
 from types import SimpleNamespace
 
 import numpy as np
@@ -126,3 +127,12 @@ def test_report_links_the_viewer_and_it_renders_in_a_browser(tmp_path):
     res, dom, console = open_headless(browser, run / "report.html", tmp_path)
     assert res.returncode == 0 and "Interactive 3-D view" in dom
     assert not [ln for ln in console if "Uncaught" in ln or "Failed to load" in ln]
+
+
+def test_clis_answer_help():
+    env = {**os.environ, "PYTHONPATH": str(REPO / "tools")}
+    for mod, word in (("auvsil.viewer", "--out"), ("auvsil.scenario", "mission-csv"),
+                      ("auvsil.terrain", "import")):
+        r = subprocess.run([sys.executable, "-m", mod, "--help"], capture_output=True,
+                           text=True, env=env)
+        assert r.returncode == 0 and word in r.stdout, (mod, r.stderr)
