@@ -159,6 +159,9 @@ def test_projected_esri_ascii_needs_its_crs(tmp_path):
     side = import_chart(src, LocalFrame(LAT0, LON0), tmp_path / "p", values="elevation",
                         cell_m=50.0, crop=(-2000, 2000, -2000, 2000))
     assert "32632" in side["source"]["crs"] or "UTM zone 32N" in side["source"]["crs_wkt"]
+    # Only the crop's window of the source is read (4 km of its 6 km, plus a margin).
+    win = side["source"]["window_read"]
+    assert 40 <= win["cols"] <= 50 and 40 <= win["rows"] <= 50 and win["col"] >= 5
 
 
 def test_bag_is_elevation_positive_up(tmp_path):

@@ -175,7 +175,7 @@ def _check_units(meta: dict, src: Path):
 
 @dataclass
 class Raster:
-    z: np.ndarray        # float64, NaN for nodata
+    shape: tuple         # (rows, cols) of the whole source
     transform: object    # affine.Affine of the source
     crs: object          # rasterio CRS
     fmt: str
@@ -222,8 +222,7 @@ def read_raster(src: Path, variable: str | None, src_crs: str | None) -> Raster:
         with ds:
             if ds.count < 1:
                 raise ChartError(f"{src}: no raster band")
-            band = ds.read(1, masked=True).astype(float)
-            z = band.filled(np.nan)
+            shape = (ds.height, ds.width)
             meta = {k.split("#", 1)[-1]: v for k, v in ds.tags(1).items()}
             for k, v in ds.tags().items():  # netCDF globals (NC_GLOBAL#...) and variable#attr
                 if "#" in k and k.split("#", 1)[0] == meta.get("NETCDF_VARNAME"):
@@ -263,7 +262,7 @@ def read_raster(src: Path, variable: str | None, src_crs: str | None) -> Raster:
         raise ChartError(f"{src}: transform: rotated grids are not read")
     if crs_note:
         meta["crs_note"] = crs_note
-    return Raster(z, transform, crs, fmt, meta, name)
+    return Raster(shape, transform, crs, fmt, meta, name)
 
 
 def _same_horizontal(a, b) -> bool:
@@ -330,7 +329,7 @@ def _footprint_local(raster: Raster, frame: LocalFrame, src: Path):
     and the origin's position in the source's pixel grid."""
     from pyproj import Transformer
 
-    nr, nc = raster.z.shape
+    nr, nc = raster.shape
     t = raster.transform
     k = np.linspace(0.0, 1.0, 33)
     # Cell-edge outline of the grid in source coordinates, densified (edges curve in tmerc).
@@ -363,7 +362,41 @@ def _footprint_local(raster: Raster, frame: LocalFrame, src: Path):
         raise ChartError(f"{src}: --origin {frame.lat_deg:g},{frame.lon_deg:g} lies outside the "
                          f"source (its extent, in {raster.crs.to_string()}: x {min(lon0, lon1):g} "
                          f"to {max(lon0, lon1):g}, y {min(lat0, lat1):g} to {max(lat0, lat1):g})")
-    return (n0, n1, e0, e1), (ox, oy)
+    return (n0, n1, e0, e1), (ox, oy), shift
+
+
+def _read_window(raster: Raster, frame: LocalFrame, extent, lon_shift: float, src: Path):
+    """The source's values (NaN for nodata) over the local extent plus two cells, read as one
+    window (a GEBCO tile may be far larger than the crop), with the window's transform."""
+    import rasterio
+    from affine import Affine
+    from pyproj import Transformer
+    from rasterio.windows import Window
+
+    n0, n1, e0, e1 = extent
+    k = np.linspace(0.0, 1.0, 33)
+    dn, de = n1 - n0, e1 - e0
+    north = np.concatenate([np.full(33, n1), n1 - k * dn, np.full(33, n0), n0 + k * dn])
+    east = np.concatenate([e0 + k * de, np.full(33, e1), e1 - k * de, np.full(33, e0)])
+    x, y = Transformer.from_crs(frame.crs, raster.crs, always_xy=True).transform(east, north)
+    if raster.crs.is_geographic:
+        x = np.asarray(x) + lon_shift
+    t = raster.transform
+    cols, rows = (np.asarray(x) - t.c) / t.a, (np.asarray(y) - t.f) / t.e
+    nr, nc = raster.shape
+    c0 = int(max(0, math.floor(cols.min()) - 2))
+    c1 = int(min(nc, math.ceil(cols.max()) + 2))
+    r0 = int(max(0, math.floor(rows.min()) - 2))
+    r1 = int(min(nr, math.ceil(rows.max()) + 2))
+    window = Window(c0, r0, c1 - c0, r1 - r0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        with rasterio.open(raster.name) as ds:
+            z = ds.read(1, window=window, masked=True).astype(float).filled(np.nan)
+    if not np.isfinite(z).any():
+        raise ChartError(f"{src}: every value in the crop is NODATA")
+    return z, t @ Affine.translation(c0, r0), {"col": c0, "row": r0, "cols": c1 - c0,
+                                                "rows": r1 - r0}
 
 
 def _native_cell_m(raster: Raster, frame: LocalFrame, at) -> float:
@@ -503,9 +536,7 @@ def _import_raster(src, frame, crop, cell_m, resampling, variable, src_crs):
     from rasterio.warp import Resampling, reproject
 
     raster = read_raster(src, variable, src_crs)
-    if not np.isfinite(raster.z).any():
-        raise ChartError(f"{src}: every value is NODATA")
-    footprint, at = _footprint_local(raster, frame, src)
+    footprint, at, lon_shift = _footprint_local(raster, frame, src)
     if crop is None:
         extent = footprint
     else:
@@ -524,17 +555,19 @@ def _import_raster(src, frame, crop, cell_m, resampling, variable, src_crs):
     nr, nc = _grid_shape(extent, cell, src)
     from affine import Affine
 
+    z, src_transform, window = _read_window(raster, frame, extent, lon_shift, src)
     dst = np.full((nr, nc), np.nan)
     dst_transform = Affine(cell, 0.0, extent[2], 0.0, -cell, extent[0] + nr * cell)
-    reproject(source=raster.z, destination=dst, src_transform=raster.transform,
+    reproject(source=z, destination=dst, src_transform=src_transform,
               src_crs=raster.crs, src_nodata=np.nan, dst_transform=dst_transform,
               dst_crs=frame.crs, dst_nodata=np.nan, resampling=Resampling[resampling])
     # Cells are whole cells of the crop: its north/east edges end on the last whole cell.
     extent = (extent[0], extent[0] + nr * cell, extent[2], extent[2] + nc * cell)
     source = {"file": str(src), "name": src.name, "sha256": _sha256(src), "format": raster.fmt,
               "read_as": raster.name, "crs": raster.crs.to_string(),
-              "crs_wkt": raster.crs.to_wkt(), "shape": list(raster.z.shape),
-              "transform": list(raster.transform)[:6], "_meta": raster.meta}
+              "crs_wkt": raster.crs.to_wkt(), "shape": list(raster.shape),
+              "transform": list(raster.transform)[:6], "window_read": window,
+              "_meta": raster.meta}
     if "crs_note" in raster.meta:
         source["crs_note"] = raster.meta["crs_note"]
     method = (f"{resampling} (GDAL warp through rasterio) from the source grid onto cell "
