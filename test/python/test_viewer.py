@@ -67,7 +67,7 @@ def test_large_terrain_is_decimated_to_its_own_nodes():
 
     z = np.arange(1000 * 800, dtype=float).reshape(1000, 800)
     g = Grid(z, 500.0 - 1.0 * np.arange(1000), np.arange(800.0), 1.0)
-    s = viewer._surface(go, g, "bottom", "earth", 1.0, True)
+    s = viewer._surface(go, g, "bottom", "deep_r", 1.0, True)
     assert np.shape(s.z) == (200, 160)  # every 5th row and column
     assert np.asarray(s.z)[1, 1] == z[5, 5] and np.asarray(s.x)[1] == 5.0
 

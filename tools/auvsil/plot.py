@@ -186,7 +186,9 @@ def plot_top(rd: RunData, path: Path):
         ax.imshow(rgb, extent=g.extent, origin="upper", zorder=0)
         sm = plt.cm.ScalarMappable(cmap="gist_earth",
                                    norm=plt.Normalize(np.nanmin(g.z), np.nanmax(g.z)))
-        fig.colorbar(sm, ax=ax, shrink=0.7, label="bottom elevation [m]")
+        geo = getattr(rd.scenario, "origin", None)  # room for the latitude axis
+        fig.colorbar(sm, ax=ax, shrink=0.7, label="bottom elevation [m]",
+                     pad=0.16 if geo else 0.05)
         cs = ax.contour(g.east, g.north, z, levels=10, colors="k", linewidths=0.3, alpha=0.5)
         ax.clabel(cs, fontsize=6, fmt="%.0f")
         if np.nanmax(g.z) > 0:
@@ -270,8 +272,15 @@ def _geographic_axes(rd: RunData, ax):
     def n_of(lat):
         return frame.to_local(lat, np.full(np.shape(lat), frame.to_geographic(n_mid, e_mid)[1]))[0]
 
-    ax.secondary_xaxis("top", functions=(lon_of, e_of)).set_xlabel("longitude [deg]")
-    ax.secondary_yaxis("right", functions=(lat_of, n_of)).set_ylabel("latitude [deg]")
+    from matplotlib.ticker import FormatStrFormatter, MaxNLocator
+
+    for sec, label in ((ax.secondary_xaxis("top", functions=(lon_of, e_of)), "longitude [deg]"),
+                       (ax.secondary_yaxis("right", functions=(lat_of, n_of)),
+                        "latitude [deg]")):
+        axis = sec.xaxis if label.startswith("longitude") else sec.yaxis
+        axis.set_major_locator(MaxNLocator(5))
+        axis.set_major_formatter(FormatStrFormatter("%.4f"))
+        axis.set_label_text(label)
 
 
 def _title(rd: RunData) -> str:

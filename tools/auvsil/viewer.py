@@ -114,7 +114,7 @@ def build_figure(log, scenario=None):
     rd = RunData(log, scenario)
     traces = []
     if rd.bottom is not None:
-        traces.append(_surface(go, rd.bottom, "bottom", "earth", 1.0, True))
+        traces.append(_surface(go, rd.bottom, "bottom", "deep_r", 1.0, True))
     if rd.ice is not None:
         traces.append(_surface(go, rd.ice, "ice underside", [[0, "#bfe6ff"], [1, "#e8f6ff"]],
                                0.5, False))
@@ -184,7 +184,7 @@ def build_figure(log, scenario=None):
         title={"text": f"{title}: 3-D view{sub}"}, height=800,
         scene={"xaxis": {"title": {"text": "east [m]"}},
                "yaxis": {"title": {"text": "north [m]"}},
-               "zaxis": {"title": {"text": "elevation [m]"}},
+               "zaxis": {"title": {"text": "elevation [m]"}, "nticks": 4},
                "aspectmode": "manual", "aspectratio": aspect},
         legend={"x": 0.0, "y": 1.0})
     return fig
