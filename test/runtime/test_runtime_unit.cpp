@@ -263,4 +263,20 @@ TEST(Scenario, LoadsAndValidates) {
       << "name: t\nterrain: {bottom: flat.asc}\nstart: {north_m: 0, east_m: 0, depth_m: 5}\n"
       << "waypoints: [{north_m: 1, east_m: 0, altitude_m: 20}]\ncas: {critcal_distance_m: 3}\n";
   EXPECT_THROW(auvsil::config::load_scenario(bad), ConfigError);
+  // A resolved geographic scenario keeps its origin (metres only for the nodes); an unresolved
+  // lat_deg/lon_deg is refused with how to resolve it (docs/charts.md).
+  std::ofstream(bad) << "name: t\norigin: {lat_deg: 60, lon_deg: 5}\nterrain: {bottom: flat.asc}\n"
+                     << "start: {north_m: 0, east_m: 0, depth_m: 5}\n"
+                     << "waypoints: [{north_m: 1, east_m: 0, altitude_m: 20}]\n";
+  EXPECT_DOUBLE_EQ(auvsil::config::load_scenario(bad).waypoints.at(0).north_m, 1.0);
+  std::ofstream(bad) << "name: t\norigin: {lat_deg: 60, lon_deg: 5}\nterrain: {bottom: flat.asc}\n"
+                     << "start: {north_m: 0, east_m: 0, depth_m: 5}\n"
+                     << "waypoints: [{lat_deg: 60.001, lon_deg: 5, altitude_m: 20}]\n";
+  try {
+    auvsil::config::load_scenario(bad);
+    ADD_FAILURE() << "an unresolved lat_deg was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("lat_deg"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("auvsil.scenario resolve"), std::string::npos) << e.what();
+  }
 }
