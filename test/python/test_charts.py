@@ -225,6 +225,8 @@ def test_holes_filled_or_refused_and_ice_keeps_open_water(tmp_path):
     frame = LocalFrame(LAT0, LON0)
     with pytest.raises(ChartError, match="cells without data"):
         import_chart(src, frame, tmp_path / "r", cell_m=50.0, holes="refuse")
+    with pytest.raises(ChartError, match="farther than --max-fill-m 100 m"):
+        import_chart(src, frame, tmp_path / "m", cell_m=50.0, max_fill_m=100.0)  # a 0.9 km gap
     side = import_chart(src, frame, tmp_path / "f", cell_m=50.0)
     g = read_asc(tmp_path / "f" / "gap.asc")
     assert side["holes"]["filled_cells"] > 0 and np.isfinite(g.z).all()

@@ -447,20 +447,28 @@ def _fill_holes(z: np.ndarray, policy: str, cell_m: float, max_fill_m: float, sr
     filled = fillnodata(np.where(holes, 0.0, z), mask=(~holes).astype("uint8"),
                         max_search_distance=2.0 * dist_px, smoothing_iterations=0)
     z[holes] = filled[holes]
-    info.update({"method": "GDAL FillNodata: inverse-distance weighting of the data within "
-                           f"{max_fill_m:g} m (no smoothing)", "filled_cells": int(holes.sum()),
+    info.update({"method": "GDAL FillNodata: inverse-distance weighting (search radius "
+                           f"{2 * max_fill_m:g} m, no smoothing) of holes with data within "
+                           f"{max_fill_m:g} m (square search)",
+                 "filled_cells": int(holes.sum()),
                  "max_fill_m": max_fill_m})
     return info
 
 
 def _reachable(holes: np.ndarray, dist_px: float) -> np.ndarray:
-    """True where a hole cell has data within dist_px cells (square search, as a bound)."""
-    from numpy.lib.stride_tricks import sliding_window_view
-
+    """True where a hole cell has data within dist_px cells along rows and columns (a square
+    search: a separable running 'any' by cumulative sums)."""
     r = int(math.ceil(dist_px))
-    data = np.pad(~holes, r, constant_values=False)
-    win = sliding_window_view(data, (2 * r + 1, 2 * r + 1)).any(axis=(-1, -2))
-    return win | ~holes
+    m = (~holes).astype(np.int64)
+    for axis in (0, 1):
+        pad = [(0, 0), (0, 0)]
+        pad[axis] = (r + 1, r)
+        c = np.cumsum(np.pad(m, pad), axis=axis)
+        n = m.shape[axis]
+        hi = np.take(c, np.arange(2 * r + 1, 2 * r + 1 + n), axis=axis)
+        lo = np.take(c, np.arange(0, n), axis=axis)
+        m = ((hi - lo) > 0).astype(np.int64)
+    return m.astype(bool) | ~holes
 
 
 def import_chart(src, frame: LocalFrame, out_dir, *, name: str | None = None,
