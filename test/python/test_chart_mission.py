@@ -166,3 +166,30 @@ def test_sil_refuses_a_geographic_scenario_without_origin(tmp_path):
     assert res.returncode == 2, res.stdout + res.stderr
     assert "start.lat_deg" in res.stderr and "origin" in res.stderr
     assert not (tmp_path / "run" / "metrics.json").exists()
+
+
+def test_mission_planner_wpl_missions(tmp_path):
+    from auvsil.scenario import read_mission
+
+    frame = LocalFrame(48.2389, -125.7833)
+    bottom_file = REPO / "config/scenarios/terrain/salish_strait_bottom.asc"
+    bottom = read_asc(bottom_file)
+    (la0, lo0), (la1, lo1) = (frame.to_geographic(-400.0, 1500.0),
+                              frame.to_geographic(0.0, 1000.0))
+    depth1 = float(-bottom.sample(0.0, 1000.0) - 30.0)
+    rows = ["QGC WPL 110",
+            f"0\t1\t0\t16\t0\t0\t0\t0\t{float(la0):.8f}\t{float(lo0):.8f}\t0\t1",  # home
+            f"1\t0\t10\t16\t0\t0\t0\t0\t{float(la0):.8f}\t{float(lo0):.8f}\t25\t1",
+            f"2\t0\t3\t16\t0\t0\t0\t0\t{float(la1):.8f}\t{float(lo1):.8f}\t{-depth1:.2f}\t1"]
+    wpl = tmp_path / "m.waypoints"
+    wpl.write_text("\n".join(rows) + "\n")
+    wps = read_mission(wpl, bottom_file, (48.2389, -125.7833))
+    assert len(wps) == 2 and wps[0]["altitude_m"] == 25.0
+    assert wps[1]["altitude_m"] == pytest.approx(30.0, abs=0.02)  # depth -> altitude
+    n, e = frame.to_local(wps[1]["lat_deg"], wps[1]["lon_deg"])
+    assert abs(float(n)) < 0.01 and abs(float(e) - 1000.0) < 0.01
+    with pytest.raises(ScenarioError, match="needs the bottom grid"):
+        read_mission(wpl)
+    wpl.write_text("\n".join(rows[:2] + [rows[2].replace("\t16\t", "\t21\t", 1)]) + "\n")
+    with pytest.raises(ScenarioError, match=r"m.waypoints:3: command 21 is not NAV_WAYPOINT"):
+        read_mission(wpl, bottom_file, (48.2389, -125.7833))

@@ -619,46 +619,112 @@ def mission_from_csv(path, bottom=None, origin=None) -> list[dict]:
     import csv
 
     path = Path(path)
-    try:
-        lines = [ln for ln in path.read_text().splitlines()
-                 if ln.strip() and not ln.lstrip().startswith("#")]
-    except (OSError, UnicodeDecodeError) as e:
-        raise ScenarioError(f"{path}: cannot be read: {e}") from None
-    rows = list(csv.reader(lines))
+    lines = _mission_lines(path)
+    rows = list(csv.reader(text for _n, text in lines))
     if len(rows) < 2:
         raise ScenarioError(f"{path}: a mission needs a header line and at least one waypoint")
     head = [h.strip().lower() for h in rows[0]]
     col = {k: next((i for i, h in enumerate(head) if h in names), None)
            for k, names in _CSV_COLUMNS.items()}
+    first = lines[0][0]
     for k in ("lat", "lon"):
         if col[k] is None:
-            raise ScenarioError(f"{path}:1: no {k} column (one of {', '.join(_CSV_COLUMNS[k])})")
+            raise ScenarioError(f"{path}:{first}: no {k} column (one of "
+                                f"{', '.join(_CSV_COLUMNS[k])})")
     if (col["alt"] is None) == (col["depth"] is None):
-        raise ScenarioError(f"{path}:1: give one of an altitude column (altitude_m: above the "
-                            "bottom) or a depth column (depth_m)")
+        raise ScenarioError(f"{path}:{first}: give one of an altitude column (altitude_m: above "
+                            "the bottom) or a depth column (depth_m)")
+    kind = "altitude" if col["depth"] is None else "depth"
+    items = []
+    for (lineno, _t), r in zip(lines[1:], rows[1:], strict=True):
+        try:
+            vals = (float(r[col["lat"]]), float(r[col["lon"]]),
+                    float(r[col["alt"] if kind == "altitude" else col["depth"]]))
+        except (ValueError, IndexError):
+            raise ScenarioError(f"{path}:{lineno}: not a number in the lat, lon or "
+                                f"altitude/depth column: {r}") from None
+        items.append((lineno, *vals, kind))
+    return _mission_waypoints(path, items, bottom, origin)
+
+
+def mission_from_wpl(path, bottom=None, origin=None) -> list[dict]:
+    """Scenario waypoints of a Mission Planner / QGroundControl ``QGC WPL 110`` file (tab-
+    separated: index, current, frame, command, param1..4, lat, lon, alt, autocontinue), read as
+    ArduSub reads it: line index 0 is the home position and is skipped; only NAV_WAYPOINT
+    (command 16) is taken; frame 10 (MAV_FRAME_GLOBAL_TERRAIN_ALT) gives the altitude above the
+    bottom; frames 0 and 3 (global, relative to home at the surface) give a negative altitude,
+    i.e. a depth (converted over ``bottom``). Anything else is refused, naming the line."""
+    path = Path(path)
+    lines = _mission_lines(path)
+    if not lines or not lines[0][1].strip().startswith("QGC WPL"):
+        raise ScenarioError(f"{path}:1: not a QGC WPL mission (first line 'QGC WPL 110')")
+    items = []
+    for lineno, text in lines[1:]:
+        f = text.split()
+        try:
+            if len(f) != 12:
+                raise ValueError
+            index, frame, command = int(f[0]), int(f[2]), int(f[3])
+            lat, lon, alt = float(f[8]), float(f[9]), float(f[10])
+        except ValueError:
+            raise ScenarioError(f"{path}:{lineno}: a QGC WPL item has 12 fields (index current "
+                                "frame command p1 p2 p3 p4 lat lon alt autocontinue)") from None
+        if index == 0:
+            continue  # home
+        if command != 16:
+            raise ScenarioError(f"{path}:{lineno}: command {command} is not NAV_WAYPOINT (16), "
+                                "the only item a scenario holds")
+        if frame == 10:
+            items.append((lineno, lat, lon, alt, "altitude"))
+        elif frame in (0, 3):
+            if alt > 0:
+                raise ScenarioError(f"{path}:{lineno}: alt {alt:g} m is above the surface (a "
+                                    "depth is a negative alt in frames 0 and 3)")
+            items.append((lineno, lat, lon, -alt, "depth"))
+        else:
+            raise ScenarioError(f"{path}:{lineno}: frame {frame} not read (0 or 3: depth as a "
+                                "negative alt; 10: altitude above the bottom)")
+    if not items:
+        raise ScenarioError(f"{path}: no NAV_WAYPOINT items after the home line")
+    return _mission_waypoints(path, items, bottom, origin)
+
+
+def read_mission(path, bottom=None, origin=None) -> list[dict]:
+    """A QGC WPL mission (by its first line) or a plain CSV mission."""
+    lines = _mission_lines(Path(path))
+    if lines and lines[0][1].strip().startswith("QGC WPL"):
+        return mission_from_wpl(path, bottom, origin)
+    return mission_from_csv(path, bottom, origin)
+
+
+def _mission_lines(path: Path) -> list[tuple[int, str]]:
+    try:
+        text = path.read_text()
+    except (OSError, UnicodeDecodeError) as e:
+        raise ScenarioError(f"{path}: cannot be read: {e}") from None
+    return [(i, ln) for i, ln in enumerate(text.splitlines(), 1)
+            if ln.strip() and not ln.lstrip().startswith("#")]
+
+
+def _mission_waypoints(path: Path, items, bottom, origin) -> list[dict]:
+    """(lineno, lat, lon, value, "altitude" | "depth") items as scenario waypoints."""
     grid = frame = None
-    if col["depth"] is not None:
+    if any(kind == "depth" for *_v, kind in items):
         if bottom is None or origin is None:
-            raise ScenarioError(f"{path}: depth column: converting depths to the altitudes a "
-                                "waypoint holds needs the bottom grid and the origin "
-                                "(--bottom FILE --origin LAT,LON)")
+            raise ScenarioError(f"{path}: depth: converting depths to the altitudes a waypoint "
+                                "holds needs the bottom grid and the origin (--bottom FILE "
+                                "--origin LAT,LON)")
         from .charts import LocalFrame
 
         grid, frame = read_asc(bottom), LocalFrame(*origin)
     out = []
-    for lineno, r in enumerate(rows[1:], 2):
-        try:
-            lat = float(r[col["lat"]])
-            lon = float(r[col["lon"]])
-            v = float(r[col["alt"] if col["depth"] is None else col["depth"]])
-        except (ValueError, IndexError):
-            raise ScenarioError(f"{path}:{lineno}: not a number in the lat, lon or "
-                                f"altitude/depth column: {r}") from None
+    for lineno, lat, lon, v, kind in items:
         if not (math.isfinite(lat) and math.isfinite(lon) and math.isfinite(v)):
-            raise ScenarioError(f"{path}:{lineno}: a value is not finite: {r}")
+            raise ScenarioError(f"{path}:{lineno}: a value is not finite")
         if not (-85.0 <= lat <= 85.0 and -180.0 <= lon <= 360.0):
             raise ScenarioError(f"{path}:{lineno}: lat {lat:g}, lon {lon:g} out of range")
-        if grid is not None:
+        z = None
+        if kind == "depth":
             n, e = frame.to_local(lat, lon)
             z = float(grid.sample(float(n), float(e)))
             if not math.isfinite(z):
@@ -669,7 +735,7 @@ def mission_from_csv(path, bottom=None, origin=None) -> list[dict]:
         if not 1.0 <= alt <= 200.0:
             raise ScenarioError(f"{path}:{lineno}: altitude {alt:.1f} m outside [1, 200] m"
                                 + (f" (depth {v:g} m over a bottom at {-z:.1f} m)"
-                                   if grid is not None else ""))
+                                   if z is not None else ""))
         out.append({"lat_deg": lat, "lon_deg": lon, "altitude_m": round(alt, 2)})
     return out
 
@@ -688,9 +754,10 @@ def main(argv=None) -> int:
                                        "north_m/east_m, absolute paths) for the nodes")
     r.add_argument("scenario")
     r.add_argument("--out", required=True, help="the resolved scenario file")
-    m = sub.add_parser("mission-csv", help="scenario waypoints (YAML) of a CSV of lat, lon and "
-                                           "altitude_m or depth_m")
-    m.add_argument("csv")
+    m = sub.add_parser("mission", aliases=["mission-csv"],
+                       help="scenario waypoints (YAML) of a mission: a CSV of lat, lon and "
+                            "altitude_m or depth_m, or a QGC WPL 110 file (Mission Planner)")
+    m.add_argument("csv", help="the mission file")
     m.add_argument("--bottom", help="bottom .asc grid (needed for a depth column)")
     m.add_argument("--origin", help="LAT,LON of the grid's local frame (with --bottom)")
     a = ap.parse_args(argv)
@@ -709,7 +776,7 @@ def main(argv=None) -> int:
                 except ValueError:
                     raise ScenarioError(f"--origin {a.origin!r}: give LAT,LON") from None
                 origin = (lat, lon)
-            wps = mission_from_csv(a.csv, a.bottom, origin)
+            wps = read_mission(a.csv, a.bottom, origin)
             print(yaml.safe_dump({"waypoints": wps}, sort_keys=False), end="")
     except ScenarioError as e:
         print(f"error: {e}", file=sys.stderr)
