@@ -49,6 +49,14 @@ def test_fan_ends_follow_the_attitude():
     np.testing.assert_allclose(ends[2], [100 - 50 * np.sin(beams[2]),
                                          50 + 50 * np.cos(beams[2]), 40.0], atol=1e-9)
     assert ok.tolist() == [True, False, True]
+    # From the mount 2.2 m forward (east when heading east): every end moves with it.
+    moved = viewer.fan_points(_Sized(ranges, 2), _Sized(truth, 1), [2.2, 0.0, 0.1])
+    np.testing.assert_allclose(moved[0][1], [100.0, 52.2, 40.1], atol=1e-9)
+    np.testing.assert_allclose(moved[0][2][1], [100.0, 62.2, 40.1], atol=1e-9)
+    import yaml
+
+    sonar = yaml.safe_load((REPO / "config" / "sensors" / "sonar.yaml").read_text())
+    np.testing.assert_allclose(viewer.fls_mount_body_m(), sonar["fls"]["position_body_m"])
 
 
 class _Sized:

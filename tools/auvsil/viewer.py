@@ -4,9 +4,10 @@ One self-contained HTML file (plotly, with plotly.js inlined: opened from disk, 
 no network): the bottom and the ice underside as surfaces, the waypoints, the path coloured
 by CAS mode (the colours of auvsil.plot), and the forward-looking sonar's fan over time (a
 slider and a play button step through the SONAR_RANGES samples; each fan is drawn from the
-vehicle's true position along the beams' angles in SONAR_RANGES, rotated by the true
-attitude: valid echoes at their range, no echo at the maximum range, invalid beams left out;
-the mount offset of under a metre is ignored).
+FLS mount (``fls.position_body_m`` of config/sensors/sonar.yaml, read beside this package;
+the scenario's ``sonar`` override is not applied) along the beams' angles in SONAR_RANGES,
+with the true position and attitude: valid echoes at their range, no echo at the maximum
+range, invalid beams left out).
 
 Decimation, so that a large chart stays light in the browser: a surface keeps every k-th
 row and column with k = ceil(longest side / 200) (the source's own nodes, no smoothing),
@@ -57,15 +58,31 @@ def rotation_body_to_ned(roll, pitch, yaw):
         np.stack([-sp, cp * sr, cp * cr], -1)], -2)
 
 
-def fan_points(ranges, truth):
-    """Per FLS sample: (t_s, vehicle NED position, beam end points NED (45, 3), valid mask)."""
+def fls_mount_body_m() -> np.ndarray:
+    """The FLS mount in the body frame [m] from config/sensors/sonar.yaml (zeros without it)."""
+    import yaml
+
+    path = Path(__file__).resolve().parents[2] / "config" / "sensors" / "sonar.yaml"
+    try:
+        pos = yaml.safe_load(path.read_text())["fls"]["position_body_m"]
+        mount = np.asarray(pos, float).reshape(3)
+    except (OSError, KeyError, TypeError, ValueError, yaml.YAMLError):
+        return np.zeros(3)
+    return mount if np.all(np.isfinite(mount)) else np.zeros(3)
+
+
+def fan_points(ranges, truth, mount_body_m=None):
+    """Per FLS sample: (t_s, FLS mount NED position, beam end points NED (45, 3), valid
+    mask); mount_body_m defaults to the vehicle's origin."""
     if not len(ranges) or not len(truth):
         return []
+    mount = np.zeros(3) if mount_body_m is None else np.asarray(mount_body_m, float)
     pick = np.unique(np.linspace(0, len(ranges) - 1, min(MAX_FANS, len(ranges))).round()
                      .astype(int))
     k = np.clip(np.searchsorted(truth.utime, ranges.utime[pick]), 0, len(truth) - 1)
     pos = np.stack([truth.north_m[k], truth.east_m[k], truth.depth_m[k]], -1)
     R = rotation_body_to_ned(truth.roll_rad[k], truth.pitch_rad[k], truth.yaw_rad[k])
+    pos = pos + R @ mount
     ang = np.asarray(ranges.fls_beam_angle_rad)[pick]
     rng = np.asarray(ranges.fls_m, float)[pick]
     status = np.asarray(ranges.fls_status)[pick]
@@ -140,7 +157,7 @@ def build_figure(log, scenario=None):
                                    text=[f"WP{i}" for i in range(len(wp))], name="waypoints",
                                    marker={"size": 4, "color": "white",
                                            "line": {"color": "black", "width": 2}}))
-    fans = fan_points(log.get("SONAR_RANGES"), log.get("STATE_TRUTH"))
+    fans = fan_points(log.get("SONAR_RANGES"), log.get("STATE_TRUTH"), fls_mount_body_m())
     fan_index = len(traces)
     traces.append(_fan_trace(go, fans[0] if fans else None))
     traces.append(_vehicle_trace(go, fans[0] if fans else None))
