@@ -67,7 +67,8 @@ new_url() {
   echo "udpm://239.255.76.$((RANDOM % 254 + 1)):$(((RANDOM % 20000 + 10000) * 2))?ttl=0"
 }
 
-# Reads name, max_time_s and cas.enabled from a scenario file (validated fully by the nodes).
+# Reads name, max_time_s, cas.enabled or geographic (lat/lon positions) from a scenario
+# file (validated fully by the nodes).
 scenario_field() {
   "$PY" - "$1" "$2" "${AUVSIL_CONFIG_DIR:-$ROOT/config}/gnc/gnc.yaml" <<'EOF'
 import sys, yaml
@@ -94,6 +95,10 @@ elif key == "navigation":
         except Exception:  # noqa: BLE001
             mode = None
     print(mode or "ideal")
+elif key == "geographic":
+    items = [doc.get("start")] + list(doc.get("waypoints") or [])
+    print("true" if any(isinstance(i, dict) and ("lat_deg" in i or "lon_deg" in i)
+                        for i in items) else "false")
 EOF
 }
 
@@ -208,6 +213,14 @@ cmd_run() {
   mkdir -p "$out/logs" || die "run: cannot create $out"
   out=$(cd "$out" && pwd)
   rm -f "$out/run.lcmlog" "$out/metrics.json" "$out/clock.json"
+  # A scenario with lat_deg/lon_deg positions: the nodes read its metric copy in the run
+  # folder (python -m auvsil.scenario resolve, the local frame of docs/charts.md).
+  if [[ $(scenario_field "$scenario" geographic) == true ]]; then
+    local resolved
+    resolved=$("$PY" -m auvsil.scenario resolve "$scenario" --out "$out/scenario.yaml" 2>&1) ||
+      die "run: ${resolved#error: }"
+    scenario="$out/scenario.yaml"
+  fi
 
   trap on_signal INT TERM
   local wall_start

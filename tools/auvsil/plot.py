@@ -15,6 +15,8 @@ table and these plots on one page):
 - ``navigation.png``: navigation error (truth minus STATE_EST) north, east and down with
   the filter's 3-sigma band from NAV_STATUS, and the time since the last DVL update (runs
   with ``navigation: ains``; docs/navigation.md).
+- ``view3d.html``: the interactive 3-D view (auvsil.viewer: terrain, ice, path by CAS
+  mode, FLS fans over time), self-contained, opened from disk.
 
 A plot whose data is missing from the log is skipped. The scenario (terrain,
 waypoints, critical distance) comes from ``--scenario``, else from
@@ -187,7 +189,9 @@ def plot_top(rd: RunData, path: Path):
         ax.imshow(rgb, extent=g.extent, origin="upper", zorder=0)
         sm = plt.cm.ScalarMappable(cmap="gist_earth",
                                    norm=plt.Normalize(np.nanmin(g.z), np.nanmax(g.z)))
-        fig.colorbar(sm, ax=ax, shrink=0.7, label="bottom elevation [m]")
+        geo = getattr(rd.scenario, "origin", None)  # room for the latitude axis
+        fig.colorbar(sm, ax=ax, shrink=0.7, label="bottom elevation [m]",
+                     pad=0.16 if geo else 0.05)
         cs = ax.contour(g.east, g.north, z, levels=10, colors="k", linewidths=0.3, alpha=0.5)
         ax.clabel(cs, fontsize=6, fmt="%.0f")
         if np.nanmax(g.z) > 0:
@@ -240,10 +244,46 @@ def plot_top(rd: RunData, path: Path):
             fig.set_size_inches(8.0 * wx / wy + 2.5, 8.0)
         else:
             fig.set_size_inches(10.5, 9.0 * wy / wx + 1.0)
+    _geographic_axes(rd, ax)
     ax.set_title(f"{_title(rd)}: top view")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def _geographic_axes(rd: RunData, ax):
+    """Latitude and longitude on the top and right axes of a scenario with an origin, along
+    the map's centre lines (the local transverse Mercator frame of auvsil.charts)."""
+    origin = getattr(rd.scenario, "origin", None)
+    if not origin:
+        return
+    from .charts import LocalFrame
+
+    frame = LocalFrame(*origin)
+    n_mid, e_mid = float(np.mean(ax.get_ylim())), float(np.mean(ax.get_xlim()))
+
+    def lon_of(e):
+        return frame.to_geographic(np.full(np.shape(e), n_mid), e)[1]
+
+    def e_of(lon):
+        return frame.to_local(np.full(np.shape(lon), frame.to_geographic(n_mid, e_mid)[0]),
+                              lon)[1]
+
+    def lat_of(n):
+        return frame.to_geographic(n, np.full(np.shape(n), e_mid))[0]
+
+    def n_of(lat):
+        return frame.to_local(lat, np.full(np.shape(lat), frame.to_geographic(n_mid, e_mid)[1]))[0]
+
+    from matplotlib.ticker import FormatStrFormatter, MaxNLocator
+
+    for sec, label in ((ax.secondary_xaxis("top", functions=(lon_of, e_of)), "longitude [deg]"),
+                       (ax.secondary_yaxis("right", functions=(lat_of, n_of)),
+                        "latitude [deg]")):
+        axis = sec.xaxis if label.startswith("longitude") else sec.yaxis
+        axis.set_major_locator(MaxNLocator(5))
+        axis.set_major_formatter(FormatStrFormatter("%.4f"))
+        axis.set_label_text(label)
 
 
 def _title(rd: RunData) -> str:
@@ -507,6 +547,13 @@ def make_plots(log, out_dir, scenario=None) -> dict[str, Path]:
             continue
         if ok is not False:
             written[name] = p
+    if len(rd.t) >= 2:  # the interactive 3-D view (auvsil.viewer), linked from the report
+        try:
+            from .viewer import write_viewer
+
+            written["viewer"] = write_viewer(log, out / "view3d.html", scenario)
+        except Exception as e:  # noqa: BLE001 - the PNGs stand without it
+            print(f"warning: 3-D viewer failed: {type(e).__name__}: {e}", file=sys.stderr)
     return written
 
 

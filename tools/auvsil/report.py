@@ -5,7 +5,8 @@
 prints the metrics of DESIGN.md (see ``auvsil.metrics``) as JSON. With ``--out DIR``
 it also writes ``DIR/metrics.json``, the plots (``DIR/*.png``) and
 ``DIR/report.html`` (metrics table and plots on one page, relative image paths:
-open the file in a browser, no server). ``write_run_report(run_dir, ...)`` does
+open the file in a browser, no server) with a link to ``DIR/view3d.html``, the interactive
+3-D view (auvsil.viewer). ``write_run_report(run_dir, ...)`` does
 the same from Python (the launcher calls it after a run).
 
 Exit status: 0 when the log was read, 2 when it could not be (message on stderr).
@@ -76,6 +77,12 @@ def render_html(metrics: dict, plots: dict[str, str], title: str, log_path: str 
             src = html.escape(plots[name])
             figs.append(f"<figure><a href='{src}'><img src='{src}' alt='{label}'></a>"
                         f"<figcaption>{label}</figcaption></figure>")
+    viewer = ""
+    if "viewer" in plots:
+        src = html.escape(plots["viewer"])
+        viewer = (f"<p class='viewer'><a href='{src}'>Interactive 3-D view</a>: terrain, ice, "
+                  "the path coloured by CAS mode and the FLS fans over time (one self-contained "
+                  "file, opened from disk).</p>")
     t = html.escape(title)
     return f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>auvsil run: {t}</title>
@@ -95,6 +102,7 @@ figcaption {{ color: #444; }}
 <table>{''.join(rows)}</table>
 <p>Definitions: docs/metrics.md in the repository.</p>
 <h2>Plots</h2>
+{viewer}
 {''.join(figs) or '<p>No plots (the log lacks vehicle states).</p>'}
 </body></html>
 """
@@ -116,12 +124,24 @@ def write_run_report(run_dir, log_path=None, scenario=None, wall_time_s=None,
     if scenario is not None and not hasattr(scenario, "cas"):
         scenario = load_scenario(scenario)
     log = read_log(log_path)
-    m = compute_metrics(log, scenario, wall_time_s, participants)
+    m = with_origin(compute_metrics(log, scenario, wall_time_s, participants), scenario)
     run_dir.mkdir(parents=True, exist_ok=True)
     (run_dir / "metrics.json").write_text(to_json(m) + "\n")
     written = make_plots(log, run_dir, scenario) if plots else {}
     write_report_html(run_dir, m, written, str(log_path))
     return m
+
+
+def with_origin(metrics: dict, scenario) -> dict:
+    """Adds ``origin`` (lat_deg, lon_deg and the local frame, docs/charts.md) to the metrics
+    of a scenario that has one."""
+    origin = getattr(scenario, "origin", None)
+    if origin:
+        from .charts import LocalFrame
+
+        metrics["origin"] = {"lat_deg": origin[0], "lon_deg": origin[1],
+                             "frame": LocalFrame(*origin).proj4}
+    return metrics
 
 
 def write_report_html(out_dir, metrics: dict, plots: dict, log_path: str = "") -> Path:
@@ -155,7 +175,7 @@ def main(argv=None) -> int:
                                  participants=parts)
         else:
             sc = load_scenario(a.scenario) if a.scenario else None
-            m = compute_metrics(read_log(a.log), sc, a.wall_time, parts)
+            m = with_origin(compute_metrics(read_log(a.log), sc, a.wall_time, parts), sc)
     except (LogError, ScenarioError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
