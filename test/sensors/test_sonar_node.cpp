@@ -9,6 +9,7 @@
 
 #include "auvsil/config/scenario.hpp"
 #include "auvsil/runtime/host.hpp"
+#include "auvsil/sensors/sonar_config.hpp"
 #include "auvsil/sensors/sonar_node.hpp"
 #include "auvsil/sonar_image_t.hpp"
 #include "auvsil/sonar_ranges_t.hpp"
@@ -98,7 +99,14 @@ TEST(SonarNode, PublishesRangesAt10HzAndImagesAt5Hz) {
   const double t = 1e-6 * static_cast<double>(last.utime) - 0.02;
   const double n = 2.0 * t + 0.5 * std::cos(0.02) + 0.375 * std::sin(0.02);
   const double z = 91.4 - 0.5 * std::sin(0.02) + 0.375 * std::cos(0.02);
-  EXPECT_NEAR(last.vertical_altimeter_m, (w.bottom_depth_m(n, 0.0) - z) / std::cos(0.02), 0.05);
+  // The repo's sonar is the realistic one: within 4 sigma of its range noise (plus the
+  // emulator's 0.05 m iteration).
+  const double expected_m = (w.bottom_depth_m(n, 0.0) - z) / std::cos(0.02);
+  const sensors::NoiseConfig noise =
+      sensors::load_sonar_config(AUVSIL_SOURCE_DIR "/config/sensors/sonar.yaml").sonar.noise;
+  ASSERT_TRUE(noise.enabled);
+  const double sigma_m = noise.range_sigma_m + noise.range_sigma_fraction * expected_m;
+  EXPECT_NEAR(last.vertical_altimeter_m, expected_m, 0.05 + 4.0 * sigma_m);
   // Under 30 m ice at 91 m depth the top FLS beams see nothing within 50 m, the side-scans the
   // bottom.
   EXPECT_EQ(last.fls_status[44], sonar_ranges_t::STATUS_NO_ECHO);
