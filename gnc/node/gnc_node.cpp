@@ -25,6 +25,7 @@
 #include "auvsil/depth_sensor_t.hpp"
 #include "auvsil/dvl_t.hpp"
 #include "auvsil/gnc/ains.hpp"
+#include "auvsil/gnc/ains_from_spec.hpp"
 #include "auvsil/gnc/autopilot.hpp"
 #include "auvsil/gnc/bottom_follower.hpp"
 #include "auvsil/gnc/gnc_config.hpp"
@@ -413,24 +414,7 @@ class GncNode : public runtime::NodeBase {
     // nav_sensors block: a sensor worse than its datasheet is not known to the filter).
     const sensors::NavSensorSpec spec =
         sensors::load_nav_sensor_spec(dir + "/sensors/navigation.yaml");
-    AinsConfig a;
-    a.gravity_mps2 = sensors::kNavGravityMps2;
-    a.sensors.gyro_arw_rad_per_sqrt_s = spec.imu.gyro_arw_rad_per_sqrt_s;
-    a.sensors.gyro_bias_sigma_radps = spec.imu.gyro_bias_sigma_radps;
-    a.sensors.gyro_bias_rw_radps_per_sqrt_s = spec.imu.gyro_bias_rw_radps_per_sqrt_s;
-    a.sensors.accel_vrw_mps_per_sqrt_s = spec.imu.accel_vrw_mps_per_sqrt_s;
-    a.sensors.accel_bias_sigma_mps2 = spec.imu.accel_bias_sigma_mps2;
-    a.sensors.gyro_scale_sigma = spec.imu.gyro_scale_sigma;
-    a.sensors.accel_scale_sigma = spec.imu.accel_scale_sigma;
-    a.sensors.accel_bias_rw_mps2_per_sqrt_s = spec.imu.accel_bias_rw_mps2_per_sqrt_s;
-    a.sensors.dvl_noise_sigma_mps = std::max(spec.dvl.noise_sigma_mps, 1e-4);
-    a.sensors.dvl_scale_sigma = spec.dvl.scale_error_sigma;
-    a.sensors.dvl_position_body_m = spec.dvl.position_body_m;
-    a.sensors.depth_noise_sigma_m = std::max(spec.depth.noise_sigma_m, 1e-4);
-    a.sensors.depth_bias_sigma_m = spec.depth.bias_sigma_m;
-    a.sensors.roll_pitch_noise_sigma_rad = std::max(spec.attitude.roll_pitch_noise_sigma_rad, 1e-6);
-    a.sensors.heading_noise_sigma_rad = std::max(spec.attitude.heading_noise_sigma_rad, 1e-6);
-    a.sensors.heading_bias_sigma_rad = spec.attitude.heading_bias_sigma_rad;
+    AinsConfig a = ains_config_from_spec(spec);
     a.initial_position_sigma_m = cfg_.ains.initial_position_sigma_m;
     a.initial_velocity_sigma_mps = cfg_.ains.initial_velocity_sigma_mps;
     a.initial_attitude_sigma_rad = cfg_.ains.initial_attitude_sigma_rad;

@@ -8,17 +8,6 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-YAML::Node merge(const YAML::Node& base, const YAML::Node& over) {
-  if (!over || over.IsNull()) return YAML::Clone(base);
-  if (!base || !base.IsMap() || !over.IsMap()) return YAML::Clone(over);
-  YAML::Node out = YAML::Clone(base);
-  for (const auto& kv : over) {
-    const std::string key = kv.first.as<std::string>();
-    out[key] = merge(base[key], kv.second);
-  }
-  return out;
-}
-
 NavErrorSpec nav_errors(const config::Node& n, bool nonneg) {
   n.only_keys({"position_m", "depth_m", "attitude_deg", "velocity_mps", "rate_degps"});
   const double lo = nonneg ? 0.0 : -1e3;
@@ -172,7 +161,8 @@ const char* to_string(NavigationMode mode) {
 GncConfig load_gnc_config(const std::string& path, const YAML::Node& overrides) {
   config::Node file = config::Node::load_file(path);
   if (!overrides || overrides.IsNull()) return parse_gnc_config(file);
-  return parse_gnc_config(config::Node(merge(file.yaml(), overrides), path + " (+ scenario gnc:)"));
+  return parse_gnc_config(
+      config::Node(config::merge_yaml(file.yaml(), overrides), path + " (+ scenario gnc:)"));
 }
 
 }  // namespace auvsil::gnc

@@ -14,6 +14,7 @@
 #include "auvsil/config/scenario.hpp"
 #include "auvsil/runtime/node.hpp"
 #include "auvsil/sensors/fls_image.hpp"
+#include "auvsil/sensors/sonar_config.hpp"
 #include "auvsil/sensors/sonar_node.hpp"
 #include "auvsil/world/scenario_world.hpp"
 
@@ -65,11 +66,11 @@ int one_shot(int argc, char** argv) {
       continue;
     }
     if (k != "scenario" && k != "pose" && k != "image" && k != "config-dir" && k != "bottom" &&
-        k != "ice")
+        k != "ice" && k != "sensor-profile")
       throw ConfigError(
           "--" + k +
           " is not an option of the one-shot mode (--scenario, --bottom, --ice, --pose, "
-          "--json, --image, --config-dir)");
+          "--json, --image, --config-dir, --sensor-profile)");
     if (i + 1 >= argc) throw ConfigError("--" + k + " needs a value");
     a[k] = argv[++i];
   }
@@ -111,6 +112,9 @@ int one_shot(int argc, char** argv) {
   } else {
     throw ConfigError("one-shot mode needs --scenario FILE (or --bottom FILE [--ice FILE])");
   }
+  // The scenario's (or sonar.yaml's) noise model, or a preset: `ideal` gives the exact
+  // geometry.
+  if (a.count("sensor-profile")) apply_sensor_profile(a["sensor-profile"], cfg.sonar.noise);
   const SonarModel model(cfg.sonar);
   const SonarReadings s = model.measure(*world, pose, 0);
   std::ostringstream o;

@@ -10,17 +10,6 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kSqrtHour = 60.0;  // sqrt(3600 s)
 constexpr double kMicroG = 1e-6 * kNavGravityMps2;
 
-YAML::Node merge(const YAML::Node& base, const YAML::Node& over) {
-  if (!over || over.IsNull()) return YAML::Clone(base);
-  if (!base || !base.IsMap() || !over.IsMap()) return YAML::Clone(over);
-  YAML::Node out = YAML::Clone(base);
-  for (const auto& kv : over) {
-    const std::string key = kv.first.as<std::string>();
-    out[key] = merge(base[key], kv.second);
-  }
-  return out;
-}
-
 Eigen::Vector3d vec3(const config::Node& n, const char* key, double lim) {
   const auto v = n.numbers(key, 3, -lim, lim);
   return {v[0], v[1], v[2]};
@@ -91,8 +80,8 @@ NavSensorSpec parse_nav_sensor_spec(const config::Node& root) {
 NavSensorSpec load_nav_sensor_spec(const std::string& path, const YAML::Node& overrides) {
   config::Node file = config::Node::load_file(path);
   if (!overrides || overrides.IsNull()) return parse_nav_sensor_spec(file);
-  return parse_nav_sensor_spec(
-      config::Node(merge(file.yaml(), overrides), path + " (+ scenario nav_sensors:)"));
+  return parse_nav_sensor_spec(config::Node(config::merge_yaml(file.yaml(), overrides),
+                                            path + " (+ scenario nav_sensors:)"));
 }
 
 }  // namespace auvsil::sensors

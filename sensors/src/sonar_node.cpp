@@ -60,7 +60,9 @@ class SonarNode : public runtime::NodeBase {
          "one-shot mode: print every sonar's ranges as JSON (null = nothing within range)"},
         {"--image FILE", "one-shot mode: also write the FLS image (PNG)"},
         {"--bottom FILE", "one-shot mode without a scenario: bottom grid (.asc)"},
-        {"--ice FILE", "one-shot mode without a scenario: ice-underside grid (.asc)"}};
+        {"--ice FILE", "one-shot mode without a scenario: ice-underside grid (.asc)"},
+        {"--sensor-profile NAME",
+         "one-shot mode: sonar noise preset instead of the scenario's (ideal = exact geometry)"}};
   }
 
   void configure(const std::map<std::string, std::string>& args) override {

@@ -63,6 +63,7 @@ def test_every_scenario_start_pose(name, tmp_path):
 
 
 def test_nulls_where_nothing_is_hit():
+    # The exact geometry: the thesis's noise-free sonar (the default one is realistic).
     # At 91.4 m under 30 m ice and 20 m above the bottom: the top FLS beams see nothing.
     res = json.loads(
         _run(
@@ -71,6 +72,8 @@ def test_nulls_where_nothing_is_hit():
             "--pose",
             "0,0,91.4,0,0,0",
             "--json",
+            "--sensor-profile",
+            "ideal",
         ).stdout
     )
     assert res["fls_m"][44] is None and res["hits"]["fls"][44] == "none"
@@ -84,6 +87,8 @@ def test_nulls_where_nothing_is_hit():
             "--pose",
             "0,0,91.4,0,-10,0",
             "--json",
+            "--sensor-profile",
+            "ideal",
         ).stdout
     )
     assert res["hits"]["fls"][0] == "bottom"
@@ -96,12 +101,30 @@ def test_nulls_where_nothing_is_hit():
             "--pose",
             "0,0,50,0,60,0",
             "--json",
+            "--sensor-profile",
+            "ideal",
         ).stdout
     )
     assert res["hits"]["fls"][22] == "ice"
     # The FLS (body x 2.2 m, z 0.1 m) is 18.145 m below the ice: 18.145 / sin 60 deg.
     mount_depth = 50.0 - 2.2 * 0.8660254 + 0.1 * 0.5
     assert res["fls_m"][22] == pytest.approx((mount_depth - 30.0) / 0.8660254, abs=1e-3)
+
+
+def test_default_sonar_is_noisy_and_ideal_is_exact():
+    args = ["--scenario", str(REPO / "config/scenarios/level_ice.yaml"), "--pose",
+            "0,0,50,0,60,0", "--json"]
+    noisy = json.loads(_run(*args).stdout)
+    exact = json.loads(_run(*args, "--sensor-profile", "ideal").stdout)
+    mount_depth = 50.0 - 2.2 * 0.8660254 + 0.1 * 0.5
+    truth = (mount_depth - 30.0) / 0.8660254
+    assert exact["fls_m"][22] == pytest.approx(truth, abs=1e-3)
+    # Realistic range noise (0.05 m + 0.2 % of range, config/sensors/sonar.yaml): off the
+    # exact range, within 5 sigma.
+    assert noisy["fls_m"][22] != exact["fls_m"][22]
+    assert noisy["fls_m"][22] == pytest.approx(truth, abs=5 * (0.05 + 0.002 * truth))
+    r = _run(*args, "--sensor-profile", "perfect", check=False)
+    assert r.returncode == 2 and "perfect" in r.stderr
 
 
 def test_bad_input_is_refused():

@@ -192,4 +192,15 @@ void Node::only_keys(const std::vector<std::string>& allowed) const {
   }
 }
 
+YAML::Node merge_yaml(const YAML::Node& base, const YAML::Node& over) {
+  if (!over || over.IsNull()) return YAML::Clone(base);
+  if (!base || !base.IsMap() || !over.IsMap()) return YAML::Clone(over);
+  YAML::Node out = YAML::Clone(base);
+  for (const auto& kv : over) {
+    const std::string key = kv.first.as<std::string>();
+    out[key] = merge_yaml(base[key], kv.second);
+  }
+  return out;
+}
+
 }  // namespace auvsil::config

@@ -61,4 +61,8 @@ class Node {
   std::string path_;
 };
 
+// `over` laid on `base`, map by map (a scenario's override block on a config file's tree);
+// anything but a map in `over` replaces what `base` has there.
+YAML::Node merge_yaml(const YAML::Node& base, const YAML::Node& over);
+
 }  // namespace auvsil::config
