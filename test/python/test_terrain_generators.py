@@ -166,6 +166,8 @@ def test_cpp_parser_reads_the_generated_grid_like_numpy(tmp_path):
                 "--json",
                 "--config-dir",
                 str(REPO / "config"),
+                "--sensor-profile",
+                "ideal",  # the exact geometry (the default sonar is realistic)
             ],
             capture_output=True,
             text=True,
