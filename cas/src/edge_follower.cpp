@@ -199,7 +199,7 @@ double EdgeFollower::step(const SonarMeasurements& m, const VehicleState& s, dou
     // the vehicle is out wide on the manoeuvre side of the new line (a current set it off
     // the edge): the guidance would steer it back across the obstacle's side blind.
     const Range& r = side_ == Side::kPort ? m.sss_starboard : m.sss_port;
-    const bool wide = sigma * g.cross_track_m > p.edge_leave_cross_track_m;
+    const bool wide = xte_side > p.edge_leave_cross_track_m;
     if ((r.echo && r.range_m < 2.0 * p.edge_distance_m) || wide) {
       leg_index_ = g.waypoint_index;
       start_along_m_ = g.along_track_m;
