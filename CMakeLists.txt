@@ -61,16 +61,13 @@ endif()
 # ---- the product -----------------------------------------------------------
 add_subdirectory(lcmtypes)
 # Components are added as they exist, so each can grow on its own.
-foreach(component common plant sensors gnc cas)
+foreach(component common vehicle plant sensors gnc cas)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${component}/CMakeLists.txt)
     add_subdirectory(${component})
   endif()
 endforeach()
-# The single-process host links every node.
-if(TARGET auvsil_plant_node AND TARGET auvsil_sonar_node AND TARGET auvsil_gnc_node
-   AND TARGET auvsil_cas_node)
-  add_subdirectory(common/host)
-endif()
+# Programs that assemble components (above them; docs/design.md "Layers").
+add_subdirectory(apps)
 if(AUVSIL_BUILD_TESTS AND EXISTS ${PROJECT_SOURCE_DIR}/test/CMakeLists.txt)
   add_subdirectory(test)
 endif()

@@ -21,18 +21,10 @@ if(TARGET auvsil_runtime)
   add_library(auvsil_cas_node STATIC src/node/cas_node.cpp)
   target_include_directories(auvsil_cas_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_link_libraries(auvsil_cas_node PUBLIC auvsil_cas_config auvsil_runtime auvsil_config
-                                               auvsil_lcmtypes)
+                                               auvsil_lcmtypes auvsil_vehicle_config)
   add_executable(auvsil_cas src/node/main.cpp)
   target_link_libraries(auvsil_cas PRIVATE auvsil_cas_node)
 endif()
 
 add_executable(bench_cas bench/bench_cas.cpp)
 target_link_libraries(bench_cas PRIVATE auvsil_cas_lib)
-
-# In-process closed loop for tuning (needs the other components' libraries).
-if(TARGET auvsil_plant_lib AND TARGET auvsil_gnc_closed_loop AND TARGET auvsil_sonar_lib
-   AND TARGET auvsil_world_scenario)
-  add_executable(auvsil_cas_sim sim/cas_sim.cpp)
-  target_link_libraries(auvsil_cas_sim PRIVATE auvsil_cas_config auvsil_gnc_closed_loop
-                        auvsil_sonar_lib auvsil_world_scenario auvsil_plant_lib auvsil_config)
-endif()

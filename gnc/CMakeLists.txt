@@ -2,24 +2,20 @@
 # follower, depth control (pure algorithms). auvsil_gnc: the node.
 add_library(auvsil_gnc_lib STATIC
   src/linear_model.cpp src/allocation.cpp src/autopilot.cpp src/guidance.cpp
-  src/bottom_follower.cpp src/navigation.cpp src/ains.cpp)
+  src/bottom_follower.cpp src/navigation.cpp src/ains.cpp src/design_model.cpp)
 target_include_directories(auvsil_gnc_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(auvsil_gnc_lib PUBLIC auvsil_math auvsil_faults_lib Eigen3::Eigen)
+target_link_libraries(auvsil_gnc_lib PUBLIC auvsil_vehicle_model auvsil_math auvsil_faults_lib
+                                            Eigen3::Eigen)
 
-# Config loading (config/gnc/gnc.yaml) apart from the pure algorithms.
+# Config loading (config/gnc/gnc.yaml, the design model, the navigation sensors' datasheets)
+# apart from the pure algorithms.
 add_library(auvsil_gnc_config STATIC src/gnc_config.cpp)
-target_link_libraries(auvsil_gnc_config PUBLIC auvsil_gnc_lib auvsil_config)
-
-# Vehicle-file adapter: needs the plant's parameter loader and linearisation.
-if(TARGET auvsil_plant_lib)
-  add_library(auvsil_gnc_vehicle STATIC src/vehicle_adapter.cpp)
-  target_link_libraries(auvsil_gnc_vehicle PUBLIC auvsil_gnc_lib auvsil_plant_lib)
-endif()
+target_link_libraries(auvsil_gnc_config PUBLIC auvsil_gnc_lib auvsil_config auvsil_vehicle_config)
 
 # In-process closed loop (plant + gnc, no bus) for tests and the figure tool.
 if(TARGET auvsil_plant_lib)
   add_library(auvsil_gnc_closed_loop STATIC sim/closed_loop.cpp)
-  target_link_libraries(auvsil_gnc_closed_loop PUBLIC auvsil_gnc_vehicle auvsil_gnc_config)
+  target_link_libraries(auvsil_gnc_closed_loop PUBLIC auvsil_gnc_config auvsil_plant_lib)
   if(TARGET auvsil_sonar_lib AND TARGET auvsil_world)
     add_library(auvsil_gnc_closed_loop_bf STATIC sim/closed_loop_bf.cpp)
     target_link_libraries(auvsil_gnc_closed_loop_bf PUBLIC auvsil_gnc_closed_loop auvsil_sonar_lib
@@ -30,16 +26,13 @@ if(TARGET auvsil_plant_lib)
 endif()
 
 # The node.
-if(TARGET auvsil_runtime AND TARGET auvsil_gnc_vehicle)
+if(TARGET auvsil_runtime)
   add_library(auvsil_gnc_node STATIC node/gnc_node.cpp)
-  target_link_libraries(auvsil_gnc_node PUBLIC auvsil_gnc_vehicle auvsil_gnc_config auvsil_runtime
-                                               auvsil_lcmtypes auvsil_navsensors_config)
+  target_link_libraries(auvsil_gnc_node PUBLIC auvsil_gnc_config auvsil_runtime auvsil_lcmtypes)
   add_executable(auvsil_gnc node/main.cpp)
   target_link_libraries(auvsil_gnc PRIVATE auvsil_gnc_node)
 endif()
 
 # Benchmark (prints figures).
-if(TARGET auvsil_gnc_vehicle)
-  add_executable(bench_gnc bench/bench_gnc.cpp)
-  target_link_libraries(bench_gnc PRIVATE auvsil_gnc_vehicle auvsil_gnc_config)
-endif()
+add_executable(bench_gnc bench/bench_gnc.cpp)
+target_link_libraries(bench_gnc PRIVATE auvsil_gnc_config)

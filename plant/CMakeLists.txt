@@ -5,14 +5,13 @@ if(TARGET auvsil_world AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/clearance.cpp)
 endif()
 
 add_library(auvsil_plant_lib STATIC
-  src/params.cpp
-  src/model.cpp
   src/plant.cpp
   src/open_loop.cpp
   src/faults.cpp
   ${_plant_world_src})
 target_include_directories(auvsil_plant_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(auvsil_plant_lib PUBLIC auvsil_config auvsil_math auvsil_faults_lib Eigen3::Eigen yaml-cpp)
+target_link_libraries(auvsil_plant_lib PUBLIC auvsil_vehicle_config auvsil_math auvsil_faults_lib
+                                              Eigen3::Eigen yaml-cpp)
 if(_plant_world_src)
   target_link_libraries(auvsil_plant_lib PUBLIC auvsil_world)
   target_compile_definitions(auvsil_plant_lib PUBLIC AUVSIL_PLANT_HAS_WORLD=1)

@@ -18,13 +18,11 @@ if(TARGET auvsil_runtime AND TARGET auvsil_world_scenario)
   target_link_libraries(auvsil_sonar PRIVATE auvsil_sonar_node)
 endif()
 
-# Navigation sensors (issue 13): the datasheet config (also used by gnc's aided inertial
-# navigation), the emulator (needs the world for the DVL's beams) and the node.
-add_library(auvsil_navsensors_config STATIC src/nav_sensors_config.cpp)
-target_include_directories(auvsil_navsensors_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(auvsil_navsensors_config PUBLIC auvsil_config Eigen3::Eigen)
+# Navigation sensors: the emulator (needs the world for the DVL's beams; its datasheet figures
+# are the vehicle description's, auvsil_vehicle_config) and the node.
 add_library(auvsil_navsensors_lib STATIC src/nav_sensors.cpp)
-target_link_libraries(auvsil_navsensors_lib PUBLIC auvsil_navsensors_config auvsil_world auvsil_math
+target_include_directories(auvsil_navsensors_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(auvsil_navsensors_lib PUBLIC auvsil_vehicle_config auvsil_world auvsil_math
                                                    auvsil_faults_lib)
 if(TARGET auvsil_runtime AND TARGET auvsil_world_scenario)
   add_library(auvsil_navsensors_node STATIC src/nav_sensors_node.cpp)

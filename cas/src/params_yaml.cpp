@@ -116,8 +116,6 @@ const std::vector<Key>& keys() {
       CAS_D(edge_turn_lag_s),
       CAS_B(edge_approach_guard),
       CAS_B(ice_reset_after_edge_follow),
-      CAS_D(yaw_inertia_kgm2),
-      CAS_D(yaw_damping_nms),
       CAS_D(heading_kp_nm_per_rad),
       CAS_D(heading_kd_nms_per_rad),
       CAS_D(edge_time_constant_ratio),

@@ -79,11 +79,10 @@ edge_approach_guard: true
 edge_turn_lag_s: 2.0
 edge_ahead_margin_m: 0.0
 ice_reset_after_edge_follow: true
-# Yaw model for the pole placement (section 7.1 structure with yaw): J = I_z - N_rdot and
-# N_ur|u0| from config/vehicle/hugin1000.yaml (1727 + 2163; 1902 * 2.0474); K_p, K_d the PD
-# equivalent of gnc's LQ heading loop (Q_psi = 400, R_N = 2.5e-5: K_p = sqrt(Q/R)).
-yaw_inertia_kgm2: 3890.0
-yaw_damping_nms: 3894.0
+# Yaw model for the pole placement (section 7.1 structure with yaw): J = I_z - N_rdot and the
+# damping -N_ur|u0| come from gnc's design model (config/gnc/design_model.yaml, at its design
+# point); K_p, K_d the PD equivalent of gnc's LQ heading loop (Q_psi = 400, R_N = 2.5e-5:
+# K_p = sqrt(Q/R)).
 heading_kp_nm_per_rad: 4000.0
 heading_kd_nms_per_rad: 2911.0
 edge_time_constant_ratio: 8.0  # outer loop 8x slower than the heading loop (7.1)

@@ -1,7 +1,8 @@
 # gnc: navigation, LOS guidance, autopilots, bottom follower, depth control.
 # Angles in degrees only where the key says _deg. A scenario's `gnc:` block overrides keys here.
 rate_hz: 50               # fixed by the contracts; checked, not changeable
-linearisation_speed_mps: 2.0474   # u0 of thesis 5.1
+# The controllers are designed on gnc's own vehicle model, config/gnc/design_model.yaml
+# (with its linearisation speed u0, thesis 5.1), not on the plant's.
 
 navigation:               # docs/navigation.md
   mode: ideal             # ideal: truth + optional seeded noise and bias (thesis 2.3) | ains:

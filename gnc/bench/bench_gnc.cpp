@@ -9,8 +9,7 @@
 #include "auvsil/gnc/bottom_follower.hpp"
 #include "auvsil/gnc/gnc_config.hpp"
 #include "auvsil/gnc/guidance.hpp"
-#include "auvsil/gnc/vehicle_adapter.hpp"
-#include "auvsil/plant/params.hpp"
+#include "auvsil/gnc/design_model.hpp"
 
 using namespace auvsil;
 using Clock = std::chrono::steady_clock;
@@ -21,8 +20,9 @@ static double us_since(Clock::time_point t0, int n) {
 
 int main(int argc, char** argv) {
   const std::string dir = argc > 1 ? argv[1] : config::default_config_dir();
-  const auto vp = plant::load_vehicle(dir + "/vehicle/hugin1000.yaml");
-  const auto cfg = gnc::load_gnc_config(dir + "/gnc/gnc.yaml");
+  const auto design = gnc::load_gnc_design(dir);
+  const auto& vp = design.model.params;
+  const auto& cfg = design.cfg;
   const auto vd = gnc::design_data_from_vehicle(vp, cfg.u0_mps);
   volatile double sink = 0;
   {
@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
     c.kind = kind;
     gnc::Autopilot ap(c, vd.params);
     ap.set_roll_model(
-        [&vp](const gnc::NavState& s, double vdot) { return gnc::plant_roll_rest(vp, s, vdot); });
+        [&vp](const gnc::NavState& s, double vdot) { return gnc::design_roll_rest(vp, s, vdot); });
     gnc::NavState s;
     s.u_mps = 2.05;
     s.propeller_rps = 2.65;

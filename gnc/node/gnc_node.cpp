@@ -32,15 +32,15 @@
 #include "auvsil/gnc/gnc_node.hpp"
 #include "auvsil/gnc/guidance.hpp"
 #include "auvsil/gnc/navigation.hpp"
-#include "auvsil/gnc/vehicle_adapter.hpp"
+#include "auvsil/gnc/design_model.hpp"
 #include "auvsil/guidance_t.hpp"
 #include "auvsil/imu_t.hpp"
 #include "auvsil/math/rotation.hpp"
 #include "auvsil/nav_status_t.hpp"
-#include "auvsil/plant/params.hpp"
+#include "auvsil/vehicle/params_yaml.hpp"
 #include "auvsil/runtime/cli.hpp"
 #include "auvsil/runtime/node.hpp"
-#include "auvsil/sensors/nav_sensors_config.hpp"
+#include "auvsil/vehicle/nav_sensors_config.hpp"
 #include "auvsil/sonar_ranges_t.hpp"
 #include "auvsil/vehicle_state_t.hpp"
 
@@ -219,10 +219,12 @@ class GncNode : public runtime::NodeBase {
     scenario_ = config::load_scenario(it->second);
     const std::string dir =
         args.count("config_dir") ? args.at("config_dir") : config::default_config_dir();
-    YAML::Node gnc_over, plant_over;
+    YAML::Node gnc_over, design_over;
     if (auto b = scenario_.block("gnc")) gnc_over = b->yaml();
-    if (auto b = scenario_.block("plant")) plant_over = b->yaml();
-    cfg_ = load_gnc_config(dir + "/gnc/gnc.yaml", gnc_over);
+    if (auto b = scenario_.block("design_model")) design_over = b->yaml();
+    // The controllers are designed on gnc's own model of the vehicle, never the plant's.
+    const GncDesign design = load_gnc_design(dir, gnc_over, design_over);
+    cfg_ = design.cfg;
     const NavigationMode wanted = navigation_mode_for(scenario_, dir);
     if (args.count("navigation") && args.at("navigation") != to_string(mode_))
       throw ConfigError("--navigation must be ideal or ains");
@@ -231,8 +233,7 @@ class GncNode : public runtime::NodeBase {
                         " but this node was made for " + to_string(mode_) +
                         " (start it with --navigation " + to_string(wanted) + ")");
     if (mode_ == NavigationMode::kAins) configure_ains(dir);
-    const plant::VehicleParams vp =
-        plant::load_vehicle(dir + "/vehicle/hugin1000.yaml", plant_over);
+    const vehicle::VehicleParams vp = design.model.params;
     const VehicleDesignData vd = design_data_from_vehicle(vp, cfg_.u0_mps);
     AutopilotConfig ac = cfg_.autopilot;
     ac.propeller_rps_per_mps = vd.propeller_rps_per_mps;
@@ -255,7 +256,7 @@ class GncNode : public runtime::NodeBase {
     try {
       autopilot_.emplace(ac, vd.params);
       autopilot_->set_roll_model(
-          [vp](const NavState& s, double vdot) { return plant_roll_rest(vp, s, vdot); });
+          [vp](const NavState& s, double vdot) { return design_roll_rest(vp, s, vdot); });
       const PitchLoop pl = autopilot_->pitch_loop();
       bf_.emplace(cfg_.bottom_follower,
                   design_outer_loop(pl, cfg_.u0_mps, cfg_.bottom_follower_design));
@@ -412,8 +413,8 @@ class GncNode : public runtime::NodeBase {
   void configure_ains(const std::string& dir) {
     // The filter is tuned from the sensors' datasheet figures (the file, not the scenario's
     // nav_sensors block: a sensor worse than its datasheet is not known to the filter).
-    const sensors::NavSensorSpec spec =
-        sensors::load_nav_sensor_spec(dir + "/sensors/navigation.yaml");
+    const vehicle::NavSensorSpec spec =
+        vehicle::load_nav_sensor_spec(dir + "/sensors/navigation.yaml");
     AinsConfig a = ains_config_from_spec(spec);
     a.initial_position_sigma_m = cfg_.ains.initial_position_sigma_m;
     a.initial_velocity_sigma_mps = cfg_.ains.initial_velocity_sigma_mps;

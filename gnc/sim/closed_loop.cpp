@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "auvsil/gnc/vehicle_adapter.hpp"
+#include "auvsil/gnc/design_model.hpp"
 #include "auvsil/math/rotation.hpp"
 
 namespace auvsil::gnc {
@@ -32,22 +32,22 @@ NavState nav_from_plant(const plant::PlantState& s) {
 }
 
 namespace {
-Autopilot make_autopilot(const plant::VehicleParams& vp, const GncConfig& cfg, AutopilotKind kind) {
+Autopilot make_autopilot(const vehicle::VehicleParams& vp, const GncConfig& cfg, AutopilotKind kind) {
   const VehicleDesignData d = design_data_from_vehicle(vp, cfg.u0_mps);
   AutopilotConfig ac = cfg.autopilot;
   ac.kind = kind;
   ac.propeller_rps_per_mps = d.propeller_rps_per_mps;
   Autopilot ap(ac, d.params);
-  ap.set_roll_model([vp](const NavState& s, double vdot) { return plant_roll_rest(vp, s, vdot); });
+  ap.set_roll_model([vp](const NavState& s, double vdot) { return design_roll_rest(vp, s, vdot); });
   return ap;
 }
 }  // namespace
 
-std::vector<SimSample> run_step_test(const plant::VehicleParams& vp, const GncConfig& cfg,
+std::vector<SimSample> run_step_test(const vehicle::VehicleParams& vp, const GncConfig& cfg,
                                      AutopilotKind kind, const StepTestSpec& spec) {
   Autopilot ap = make_autopilot(vp, cfg, kind);
   plant::Plant pl(vp, 1);
-  plant::Vector6d nu = plant::Vector6d::Zero();
+  vehicle::Vector6d nu = vehicle::Vector6d::Zero();
   nu(0) = spec.speed_mps;
   plant::PlantState s0 = plant::make_state(Eigen::Vector3d(0, 0, 100), 0, 0, 0, nu);
   s0.propeller_rps = spec.speed_mps * ap.config().propeller_rps_per_mps;
@@ -118,14 +118,14 @@ StepMetrics step_metrics(const std::vector<SimSample>& run, const StepTestSpec& 
   return m;
 }
 
-std::vector<SimSample> run_los(const plant::VehicleParams& vp, const GncConfig& cfg,
+std::vector<SimSample> run_los(const vehicle::VehicleParams& vp, const GncConfig& cfg,
                                const LosRunSpec& spec) {
   Autopilot ap = make_autopilot(vp, cfg, cfg.autopilot.kind);
   LosConfig lc = cfg.los;
   lc.integral = spec.integral;
   LosGuidance los(lc, spec.start_n, spec.start_e, spec.waypoints);
   plant::Plant pl(vp, 1);
-  plant::Vector6d nu = plant::Vector6d::Zero();
+  vehicle::Vector6d nu = vehicle::Vector6d::Zero();
   nu(0) = cfg.speed_ref_mps;
   plant::PlantState s0 = plant::make_state(
       Eigen::Vector3d(spec.start_n, spec.start_e, spec.depth_m), 0, 0, spec.heading_rad, nu);

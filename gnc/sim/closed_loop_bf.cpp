@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "auvsil/gnc/bottom_follower.hpp"
-#include "auvsil/gnc/vehicle_adapter.hpp"
+#include "auvsil/gnc/design_model.hpp"
 
 namespace auvsil::gnc {
 
@@ -51,7 +51,7 @@ world::AscGrid rugged_profile_grid(double base_depth_m) {
   return g;
 }
 
-std::vector<BottomFollowSample> run_bottom_follow(const plant::VehicleParams& vp,
+std::vector<BottomFollowSample> run_bottom_follow(const vehicle::VehicleParams& vp,
                                                   const GncConfig& cfg, const world::World& w,
                                                   const BottomFollowRunSpec& spec) {
   const VehicleDesignData d = design_data_from_vehicle(vp, cfg.u0_mps);
@@ -67,7 +67,7 @@ std::vector<BottomFollowSample> run_bottom_follow(const plant::VehicleParams& vp
                   {{spec.end_n, spec.start_e, spec.altitude_ref_m}});
   const sensors::SonarModel sonar(sensors::SonarConfig::thesis_default());
   plant::Plant pl(vp, 1);
-  plant::Vector6d nu = plant::Vector6d::Zero();
+  vehicle::Vector6d nu = vehicle::Vector6d::Zero();
   nu(0) = cfg.speed_ref_mps;
   plant::PlantState s0 = plant::make_state(
       Eigen::Vector3d(spec.start_n, spec.start_e, spec.start_depth_m), 0, 0, 0, nu);

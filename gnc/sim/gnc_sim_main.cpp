@@ -10,7 +10,7 @@
 
 #include "auvsil/config/scenario.hpp"
 #include "auvsil/gnc/closed_loop.hpp"
-#include "auvsil/plant/params.hpp"
+#include "auvsil/vehicle/params_yaml.hpp"
 
 using namespace auvsil;
 
@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
     }
   }
   try {
-    const plant::VehicleParams vp = plant::load_vehicle(config_dir + "/vehicle/hugin1000.yaml");
+    const vehicle::VehicleParams vp = vehicle::load_vehicle(config_dir + "/vehicle/hugin1000.yaml");
     const gnc::GncConfig cfg = gnc::load_gnc_config(config_dir + "/gnc/gnc.yaml");
     std::filesystem::create_directories(out_dir);
     struct Case {

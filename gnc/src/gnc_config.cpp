@@ -33,11 +33,10 @@ OuterLoopDesign outer(const config::Node& n) {
 }  // namespace
 
 GncConfig parse_gnc_config(const config::Node& root) {
-  root.only_keys({"rate_hz", "linearisation_speed_mps", "navigation", "guidance", "autopilot",
+  root.only_keys({"rate_hz", "navigation", "guidance", "autopilot",
                   "bottom_follower", "depth_controller", "watchdog"});
   GncConfig c;
   root.number_or("rate_hz", 50.0, 50.0, 50.0);
-  c.u0_mps = root.number_or("linearisation_speed_mps", 2.0474, 0.5, 5.0);
 
   if (auto nav = root.maybe_child("navigation")) {
     nav->only_keys({"mode", "noise_std", "bias", "ains"});
@@ -163,6 +162,15 @@ GncConfig load_gnc_config(const std::string& path, const YAML::Node& overrides) 
   if (!overrides || overrides.IsNull()) return parse_gnc_config(file);
   return parse_gnc_config(
       config::Node(config::merge_yaml(file.yaml(), overrides), path + " (+ scenario gnc:)"));
+}
+
+GncDesign load_gnc_design(const std::string& config_dir, const YAML::Node& gnc_overrides,
+                          const YAML::Node& design_overrides) {
+  GncDesign d;
+  d.cfg = load_gnc_config(config_dir + "/gnc/gnc.yaml", gnc_overrides);
+  d.model = vehicle::load_design_model(vehicle::design_model_path(config_dir), design_overrides);
+  d.cfg.u0_mps = d.model.u0_mps;
+  return d;
 }
 
 }  // namespace auvsil::gnc

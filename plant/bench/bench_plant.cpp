@@ -7,7 +7,7 @@
 #include <string>
 
 #include "auvsil/config/scenario.hpp"
-#include "auvsil/plant/params.hpp"
+#include "auvsil/vehicle/params_yaml.hpp"
 #include "auvsil/plant/plant.hpp"
 #ifdef AUVSIL_PLANT_HAS_WORLD
 #include "auvsil/math/rotation.hpp"
@@ -15,6 +15,7 @@
 #endif
 
 using namespace auvsil::plant;
+using namespace auvsil::vehicle;
 using Clock = std::chrono::steady_clock;
 
 int main(int argc, char** argv) {

@@ -9,7 +9,7 @@
 
 #include "auvsil/config/scenario.hpp"
 #include "auvsil/plant/open_loop.hpp"
-#include "auvsil/plant/params.hpp"
+#include "auvsil/vehicle/params_yaml.hpp"
 
 #ifdef AUVSIL_PLANT_NODE
 #include "auvsil/plant/plant_node.hpp"
@@ -62,7 +62,7 @@ int open_loop_main(int argc, char** argv) {
       vehicle = dir + "/vehicle/hugin1000.yaml";
     }
     const auto inputs = auvsil::plant::load_open_loop_inputs(a["open-loop"]);
-    const auto params = auvsil::plant::load_vehicle(vehicle, inputs.vehicle_overrides);
+    const auto params = auvsil::vehicle::load_vehicle(vehicle, inputs.vehicle_overrides);
     const auto samples = auvsil::plant::run_open_loop(params, inputs, duration, 0.1);
     std::ofstream os(a["csv"]);
     if (!os) {

@@ -22,7 +22,7 @@
 #include "auvsil/config/scenario.hpp"
 #include "auvsil/plant/clearance.hpp"
 #include "auvsil/plant/faults.hpp"
-#include "auvsil/plant/params.hpp"
+#include "auvsil/vehicle/params_yaml.hpp"
 #include "auvsil/plant/plant.hpp"
 #include "auvsil/runtime/node.hpp"
 #include "auvsil/vehicle_state_t.hpp"
@@ -31,6 +31,26 @@
 namespace auvsil::plant {
 
 namespace {
+
+// Node-level settings kept in the vehicle file's `node` section.
+struct PlantNodeSettings {
+  double stale_command_s = 0.5;             // report ACTUATOR_CMD missing for longer than this
+  double clearance_max_distance_m = 200.0;  // search radius of the truth clearance query
+  double report_interval_s = 5.0;           // least time between two stderr reports of one kind
+};
+
+PlantNodeSettings parse_node_settings(const config::Node& root) {
+  PlantNodeSettings s;
+  if (auto n = root.maybe_child("node")) {
+    n->only_keys({"stale_command_s", "clearance_max_distance_m", "report_interval_s"});
+    s.stale_command_s = n->number_or("stale_command_s", s.stale_command_s, 0.02, 60.0);
+    s.clearance_max_distance_m =
+        n->number_or("clearance_max_distance_m", s.clearance_max_distance_m, 1.0, 1e4);
+    s.report_interval_s = n->number_or("report_interval_s", s.report_interval_s, 0.0, 3600.0);
+  }
+  return s;
+}
+
 
 class PlantNode : public runtime::NodeBase {
  public:
@@ -72,8 +92,8 @@ class PlantNode : public runtime::NodeBase {
       if (auto b = sc->block("plant")) over = b->yaml();
     }
     const config::Node file = config::Node::load_file(vehicle);
-    const config::Node merged(merge_yaml(file.yaml(), over), vehicle);
-    params_ = parse_vehicle(merged);
+    const config::Node merged(config::merge_yaml(file.yaml(), over), vehicle);
+    params_ = vehicle::parse_vehicle(merged);
     settings_ = parse_node_settings(merged);
 
     PlantState s = make_state({0, 0, 20}, 0, 0, 0, Vector6d::Zero());

@@ -13,7 +13,7 @@
 #include "auvsil/gnc/ains_from_spec.hpp"
 #include "auvsil/math/rotation.hpp"
 #include "auvsil/sensors/nav_sensors.hpp"
-#include "auvsil/sensors/nav_sensors_config.hpp"
+#include "auvsil/vehicle/nav_sensors_config.hpp"
 
 using namespace auvsil;
 using Eigen::Matrix3d;
@@ -75,12 +75,12 @@ std::vector<NavTruth> trajectory(double duration_s) {
   return out;
 }
 
-sensors::NavSensorSpec repo_spec() {
-  return sensors::load_nav_sensor_spec(std::string(AUVSIL_CONFIG_DIR) + "/sensors/navigation.yaml");
+vehicle::NavSensorSpec repo_spec() {
+  return vehicle::load_nav_sensor_spec(std::string(AUVSIL_CONFIG_DIR) + "/sensors/navigation.yaml");
 }
 
 // The filter tuned from a sensor spec, as gnc's node does.
-gnc::AinsConfig tuned(const sensors::NavSensorSpec& s) {
+gnc::AinsConfig tuned(const vehicle::NavSensorSpec& s) {
   return gnc::ains_config_from_spec(s);
 }
 
@@ -112,7 +112,7 @@ double chi2_quantile(double dof, double z) {
 // One run of the emulator and the filter over the truth. dvl_off: [from, to) s without DVL.
 // Calls at(k, filter) after each tick's aiding.
 template <class At>
-void fly(const std::vector<NavTruth>& truth, const sensors::NavSensorSpec& spec, uint64_t seed,
+void fly(const std::vector<NavTruth>& truth, const vehicle::NavSensorSpec& spec, uint64_t seed,
          double dvl_off_from_s, double dvl_off_to_s, At at) {
   sensors::NavSensors sens(spec, seed);
   gnc::Ains f(tuned(spec));
@@ -155,7 +155,7 @@ void fly(const std::vector<NavTruth>& truth, const sensors::NavSensorSpec& spec,
 TEST(Ains, NoiseFreeImuReproducesTheTruth) {
   // Strapdown integration of the emulator's samples: the truth at every tick (no aiding).
   const auto truth = trajectory(200.0);
-  sensors::NavSensorSpec zero;
+  vehicle::NavSensorSpec zero;
   sensors::NavSensors sens(zero, 1);
   gnc::AinsConfig cfg = tuned(zero);
   gnc::Ains f(cfg);
@@ -182,7 +182,7 @@ TEST(Ains, NeesWithinItsNinetyFivePercentBounds) {
   // repo's config): the average NEES of position, velocity and attitude (9 dof) at each
   // 10 Hz aiding time lies within the 95 % interval of chi2(9 M) / M at >= 90 % of times.
   const auto truth = trajectory(280.0);
-  const sensors::NavSensorSpec spec = repo_spec();
+  const vehicle::NavSensorSpec spec = repo_spec();
   const int runs = 10;
   std::vector<double> sum(truth.size(), 0.0);
   for (int m = 0; m < runs; ++m)
@@ -211,7 +211,7 @@ TEST(Ains, NeesWithinItsNinetyFivePercentBounds) {
 TEST(Ains, CovarianceGrowsWithoutDvlAndStaysBoundedWithIt) {
   // 600 s; in one run the DVL is lost for 5 minutes (100-400 s).
   const auto truth = trajectory(600.0);
-  const sensors::NavSensorSpec spec = repo_spec();
+  const vehicle::NavSensorSpec spec = repo_spec();
   auto sigma_h = [](const gnc::Ains& f) {
     return std::sqrt(f.covariance()(0, 0) + f.covariance()(1, 1));
   };
@@ -253,7 +253,7 @@ TEST(Ains, CovarianceGrowsWithoutDvlAndStaysBoundedWithIt) {
 }
 
 TEST(Ains, BadInputIsRefusedAndOutliersAreGated) {
-  const sensors::NavSensorSpec spec = repo_spec();
+  const vehicle::NavSensorSpec spec = repo_spec();
   gnc::Ains f(tuned(spec));
   const Vector3d nan3(NAN, 0.0, 0.0);
   EXPECT_FALSE(f.propagate(Vector3d::Zero(), Vector3d(0, 0, -9.8), 0.01));  // not started
@@ -267,7 +267,7 @@ TEST(Ains, BadInputIsRefusedAndOutliersAreGated) {
   EXPECT_EQ(f.update_depth(NAN), gnc::AidingResult::kBadInput);
   EXPECT_EQ(f.update_attitude(0.0, NAN, 0.0), gnc::AidingResult::kBadInput);
   for (int i = 0; i < 100; ++i)
-    ASSERT_TRUE(f.propagate(Vector3d::Zero(), Vector3d(0, 0, -sensors::kNavGravityMps2), 0.01));
+    ASSERT_TRUE(f.propagate(Vector3d::Zero(), Vector3d(0, 0, -vehicle::kNavGravityMps2), 0.01));
   EXPECT_EQ(f.update_dvl(Vector3d(2.0, 0.0, 0.0)), gnc::AidingResult::kAccepted);
   // A 1 m/s jump in the DVL's velocity is 200 sigma of its noise: refused, state unchanged.
   const Vector3d v = f.state().velocity_ned_mps;

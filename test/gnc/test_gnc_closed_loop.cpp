@@ -6,16 +6,16 @@
 #include <gtest/gtest.h>
 
 #include "auvsil/gnc/closed_loop.hpp"
-#include "auvsil/plant/params.hpp"
+#include "auvsil/vehicle/params_yaml.hpp"
 
 using namespace auvsil;
 using namespace auvsil::gnc;
 
 namespace {
 struct Fixture {
-  plant::VehicleParams vp =
-      plant::load_vehicle(std::string(AUVSIL_CONFIG_DIR) + "/vehicle/hugin1000.yaml");
-  GncConfig cfg = load_gnc_config(std::string(AUVSIL_CONFIG_DIR) + "/gnc/gnc.yaml");
+  vehicle::VehicleParams vp =
+      vehicle::load_vehicle(std::string(AUVSIL_CONFIG_DIR) + "/vehicle/hugin1000.yaml");
+  GncConfig cfg = load_gnc_design(AUVSIL_CONFIG_DIR).cfg;
 };
 Fixture& fx() {
   static Fixture f;

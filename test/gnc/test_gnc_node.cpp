@@ -17,7 +17,7 @@
 #include "auvsil/gnc/closed_loop.hpp"
 #include "auvsil/gnc/gnc_node.hpp"
 #include "auvsil/guidance_t.hpp"
-#include "auvsil/plant/params.hpp"
+#include "auvsil/vehicle/params_yaml.hpp"
 #include "auvsil/plant/plant.hpp"
 #include "auvsil/runtime/host.hpp"
 #include "auvsil/sensors/sonar.hpp"
@@ -34,15 +34,15 @@ const std::string kConfig = AUVSIL_CONFIG_DIR;
 // Plant stand-in: integrates the plant library with the last ACTUATOR_CMD.
 class TestPlant : public runtime::NodeBase {
  public:
-  TestPlant(const plant::VehicleParams& vp, double n, double e, double d, double yaw, double u)
+  TestPlant(const vehicle::VehicleParams& vp, double n, double e, double d, double yaw, double u)
       : NodeBase("plant", 50.0, "test plant"),
         cmd_(add_input<actuator_cmd_t>("ACTUATOR_CMD", 50.0, runtime::Need::kRequired, "cmd")),
         out_(add_output<vehicle_state_t>("STATE_TRUTH", 50.0, "truth")),
         plant_(vp, 1) {
-    plant::Vector6d nu = plant::Vector6d::Zero();
+    vehicle::Vector6d nu = vehicle::Vector6d::Zero();
     nu(0) = u;
     auto s = plant::make_state(Eigen::Vector3d(n, e, d), 0, 0, yaw, nu);
-    s.propeller_rps = plant::propeller_rps_for_speed(vp, u);
+    s.propeller_rps = vehicle::propeller_rps_for_speed(vp, u);
     plant_.reset(s);
     cmd0_.propeller_rps = s.propeller_rps;
   }
@@ -164,7 +164,7 @@ RunResult run(const std::string& scenario_yaml, double max_time_s, double n0, do
       res.payloads.emplace_back(static_cast<const char*>(data), size);
   };
   runtime::Host host(opt);
-  const plant::VehicleParams vp = plant::load_vehicle(kConfig + "/vehicle/hugin1000.yaml");
+  const vehicle::VehicleParams vp = vehicle::load_vehicle(kConfig + "/vehicle/hugin1000.yaml");
   host.add(std::make_unique<TestPlant>(vp, n0, e0, d0, yaw0, 2.05));
   host.add(std::make_unique<TestSonar>(150.0));
   auto g = gnc::make_gnc_node(cas == nullptr);

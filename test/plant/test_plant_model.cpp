@@ -12,11 +12,12 @@
 
 #include "auvsil/math/rotation.hpp"
 #include "auvsil/plant/faults.hpp"
-#include "auvsil/plant/model.hpp"
-#include "auvsil/plant/params.hpp"
+#include "auvsil/vehicle/model.hpp"
+#include "auvsil/vehicle/params_yaml.hpp"
 #include "auvsil/plant/plant.hpp"
 
 using namespace auvsil::plant;
+using namespace auvsil::vehicle;
 
 namespace {
 const std::string kVehicle = std::string(AUVSIL_SOURCE_DIR) + "/config/vehicle/hugin1000.yaml";

@@ -7,9 +7,10 @@
 #include <numbers>
 
 #include "auvsil/plant/open_loop.hpp"
-#include "auvsil/plant/params.hpp"
+#include "auvsil/vehicle/params_yaml.hpp"
 
 using namespace auvsil::plant;
+using namespace auvsil::vehicle;
 
 namespace {
 const std::string kVehicle = std::string(AUVSIL_SOURCE_DIR) + "/config/vehicle/hugin1000.yaml";

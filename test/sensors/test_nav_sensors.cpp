@@ -10,7 +10,7 @@
 #include "auvsil/math/rotation.hpp"
 #include "auvsil/runtime/errors.hpp"
 #include "auvsil/sensors/nav_sensors.hpp"
-#include "auvsil/sensors/nav_sensors_config.hpp"
+#include "auvsil/vehicle/nav_sensors_config.hpp"
 
 using namespace auvsil::sensors;
 using auvsil::world::AscGrid;

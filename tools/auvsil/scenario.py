@@ -29,8 +29,8 @@ class ScenarioError(ValueError):
 
 _TOP_KEYS = {"name", "description", "terrain", "start", "waypoints", "cas", "current",
              "max_time_s", "seed", "autopilot", "autopilot_priority", "reference_steps",
-             "sensor_profile", "navigation", "plant", "sonar", "gnc", "nav", "nav_sensors",
-             "faults", "origin"}
+             "sensor_profile", "navigation", "plant", "design_model", "sonar", "gnc", "nav",
+             "nav_sensors", "faults", "origin"}
 NAVIGATION_MODES = ("ideal", "ains")  # docs/navigation.md
 AUTOPILOTS = ("lq_rudder", "lq_torque_alloc", "lq_integral_roll", "feedback_linearization")
 PRIORITIES = ("roll", "pitch_yaw")

@@ -18,6 +18,7 @@
 #include "auvsil/cas/params_yaml.hpp"
 #include "auvsil/cas_status_t.hpp"
 #include "auvsil/config/scenario.hpp"
+#include "auvsil/vehicle/params_yaml.hpp"
 #include "auvsil/guidance_t.hpp"
 #include "auvsil/runtime/node.hpp"
 #include "auvsil/sonar_ranges_t.hpp"
@@ -77,6 +78,7 @@ class CasNode : public runtime::NodeBase {
               .string();
       read_fls_mount(sonar_yaml, false, p);
       if (!scenario.empty()) read_fls_mount(scenario, true, p);
+      set_yaw_model(file, scenario, p);
       p.validate();
       if (get("disable") == "true") p.enabled = false;
       cas_ = std::make_unique<cas::CollisionAvoidance>(p);
@@ -150,6 +152,24 @@ class CasNode : public runtime::NodeBase {
   }
 
  private:
+  // The edge follower's yaw model (law 10.3.1 designed as 7.1.2-7.1.7 with yaw) comes from
+  // gnc's design model, the one model the controllers are designed on (linearised at its
+  // design point, thesis 5.1): J = I_z - N_rdot, damping -N_ur |u0|.
+  static void set_yaw_model(const std::string& cas_yaml, const std::string& scenario,
+                            cas::CasParams& p) {
+    const std::string config_dir =
+        std::filesystem::path(cas_yaml).parent_path().parent_path().string();
+    YAML::Node over;
+    if (!scenario.empty()) {
+      if (auto b = config::load_scenario(scenario).block("design_model")) over = b->yaml();
+    }
+    const vehicle::DesignModel d =
+        vehicle::load_design_model(vehicle::design_model_path(config_dir), over);
+    const vehicle::LinearisedRotation lin = vehicle::linearise_rotation(d.params, d.u0_mps);
+    p.yaw_inertia_kgm2 = lin.mass(2, 2);
+    p.yaw_damping_nms = lin.damping(2, 2);
+  }
+
   static void read_fls_mount(const std::string& path, bool scenario_block, cas::CasParams& p) {
     if (!std::filesystem::exists(path)) return;
     YAML::Node root;

@@ -61,6 +61,7 @@ Scenario load_scenario(const std::string& path) {
                  "sensor_profile",
                  "navigation",
                  "plant",
+                 "design_model",
                  "sonar",
                  "gnc",
                  "nav",

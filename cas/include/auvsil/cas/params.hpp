@@ -113,9 +113,11 @@ struct CasParams {
 
   // Yaw model for the pole placement of the edge follower (same structure as the bottom
   // follower, eqs. 7.1.2-7.1.7 with yaw in place of pitch): closed heading loop of gnc's
-  // autopilot. Should match gnc's heading autopilot and the vehicle file.
+  // autopilot. The node sets J and the damping from gnc's design model (not a cas.yaml key);
+  // these defaults are that model's nominal values (1727 + 2163; 1320 x 2.0474), for the
+  // unit tests.
   double yaw_inertia_kgm2 = 3890.0;        // I_z - N_rdot
-  double yaw_damping_nms = 3894.0;         // N_r |u0| (linear yaw damping at u0)
+  double yaw_damping_nms = 2702.6;         // -N_ur |u0| (linear yaw damping at u0)
   double heading_kp_nm_per_rad = 4000.0;   // autopilot proportional gain K_p
   double heading_kd_nms_per_rad = 2911.0;  // autopilot derivative gain K_d
   double edge_time_constant_ratio = 8.0;   // outer loop this much slower than the inner (7.1)

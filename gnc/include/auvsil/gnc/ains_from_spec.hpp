@@ -7,13 +7,13 @@
 #include <algorithm>
 
 #include "auvsil/gnc/ains.hpp"
-#include "auvsil/sensors/nav_sensors_config.hpp"
+#include "auvsil/vehicle/nav_sensors_config.hpp"
 
 namespace auvsil::gnc {
 
-inline AinsConfig ains_config_from_spec(const sensors::NavSensorSpec& s) {
+inline AinsConfig ains_config_from_spec(const vehicle::NavSensorSpec& s) {
   AinsConfig a;
-  a.gravity_mps2 = sensors::kNavGravityMps2;
+  a.gravity_mps2 = vehicle::kNavGravityMps2;
   a.sensors.gyro_arw_rad_per_sqrt_s = s.imu.gyro_arw_rad_per_sqrt_s;
   a.sensors.gyro_bias_sigma_radps = s.imu.gyro_bias_sigma_radps;
   a.sensors.gyro_bias_rw_radps_per_sqrt_s = s.imu.gyro_bias_rw_radps_per_sqrt_s;

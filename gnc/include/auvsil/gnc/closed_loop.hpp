@@ -40,7 +40,7 @@ struct StepTestSpec {
   double speed_mps = 2.05;
   Priority priority = Priority::kRoll;
 };
-std::vector<SimSample> run_step_test(const plant::VehicleParams& vp, const GncConfig& cfg,
+std::vector<SimSample> run_step_test(const vehicle::VehicleParams& vp, const GncConfig& cfg,
                                      AutopilotKind kind, const StepTestSpec& spec);
 
 // Metrics of a step test (the autopilot table).
@@ -64,7 +64,7 @@ struct LosRunSpec {
   double max_time_s = 1500;
   bool integral = false;
 };
-std::vector<SimSample> run_los(const plant::VehicleParams& vp, const GncConfig& cfg,
+std::vector<SimSample> run_los(const vehicle::VehicleParams& vp, const GncConfig& cfg,
                                const LosRunSpec& spec);
 
 }  // namespace auvsil::gnc

@@ -30,7 +30,7 @@ struct BottomFollowSample {
   double t_s, north_m, depth_m, pitch_rad, pitch_ref_rad, bottom_depth_m, clearance_m, altitude_m;
   double feedforward_rad;
 };
-std::vector<BottomFollowSample> run_bottom_follow(const plant::VehicleParams& vp,
+std::vector<BottomFollowSample> run_bottom_follow(const vehicle::VehicleParams& vp,
                                                   const GncConfig& cfg, const world::World& w,
                                                   const BottomFollowRunSpec& spec);
 

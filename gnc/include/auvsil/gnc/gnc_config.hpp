@@ -10,6 +10,7 @@
 #include "auvsil/gnc/bottom_follower.hpp"
 #include "auvsil/gnc/guidance.hpp"
 #include "auvsil/gnc/navigation.hpp"
+#include "auvsil/vehicle/params_yaml.hpp"
 
 namespace auvsil::gnc {
 
@@ -29,7 +30,7 @@ struct AinsTuning {
 };
 
 struct GncConfig {
-  double u0_mps = 2.0474;
+  double u0_mps = 0.0;  // the design model's design point (load_design_model), thesis 5.1
   double speed_ref_mps = 2.05;
   // Input watchdogs and fail-safe reactions (docs/faults.md).
   double autopilot_ref_max_age_s = 1.0;  // older AUTOPILOT_REF: gnc's own guidance
@@ -51,6 +52,16 @@ struct GncConfig {
 GncConfig parse_gnc_config(const config::Node& root);
 // Loads a file and merges `overrides` (a scenario's gnc: block) over it.
 GncConfig load_gnc_config(const std::string& path, const YAML::Node& overrides = YAML::Node());
+
+// Everything gnc designs its controllers from: <config_dir>/gnc/gnc.yaml with `gnc_overrides`
+// (a scenario's gnc: block) and the design model <config_dir>/gnc/design_model.yaml with
+// `design_overrides` (a scenario's design_model: block); cfg.u0_mps is the design point's.
+struct GncDesign {
+  GncConfig cfg;
+  vehicle::DesignModel model;
+};
+GncDesign load_gnc_design(const std::string& config_dir, const YAML::Node& gnc_overrides = {},
+                          const YAML::Node& design_overrides = {});
 
 // The navigation a scenario runs with: its `navigation` key, else its gnc block's
 // navigation.mode, else <config_dir>/gnc/gnc.yaml's. Throws ConfigError on a bad value.

@@ -12,10 +12,21 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "auvsil/plant/model.hpp"
-#include "auvsil/plant/params.hpp"
+#include "auvsil/vehicle/model.hpp"
+#include "auvsil/vehicle/params.hpp"
 
 namespace auvsil::plant {
+
+// The plant integrates the vehicle model of auvsil/vehicle (thesis ch. 3) as the truth.
+using vehicle::LinearisedRotation;
+using vehicle::Matrix64d;
+using vehicle::Matrix6d;
+using vehicle::ModelTerms;
+using vehicle::StepInputs;
+using vehicle::Vector13d;
+using vehicle::Vector6d;
+using vehicle::VehicleModel;
+using vehicle::VehicleParams;
 
 struct ActuatorCommand {
   std::array<double, 4> fin_rad{0, 0, 0, 0};  // top, bottom, port, starboard

@@ -17,10 +17,18 @@
 #include <Eigen/Core>
 
 #include "auvsil/faults/faults.hpp"
-#include "auvsil/sensors/nav_sensors_config.hpp"
+#include "auvsil/vehicle/nav_sensors_config.hpp"
 #include "auvsil/world/world.hpp"
 
 namespace auvsil::sensors {
+
+// The datasheet figures are the vehicle description's (auvsil/vehicle/nav_sensors_config.hpp).
+using vehicle::DvlSpec;
+using vehicle::ImuSpec;
+using vehicle::kNavGravityMps2;
+using vehicle::load_nav_sensor_spec;
+using vehicle::NavSensorSpec;
+
 
 // The truth the emulator needs at one tick.
 struct NavTruth {

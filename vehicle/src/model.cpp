@@ -1,10 +1,10 @@
-#include "auvsil/plant/model.hpp"
+#include "auvsil/vehicle/model.hpp"
 
 #include <cmath>
 
 #include <Eigen/LU>
 
-namespace auvsil::plant {
+namespace auvsil::vehicle {
 
 namespace {
 Eigen::Matrix3d skew(const Eigen::Vector3d& a) {
@@ -167,4 +167,4 @@ void VehicleModel::rk4_step(Vector13d& x, const StepInputs& in, double h) const 
   x.segment<4>(3).normalize();
 }
 
-}  // namespace auvsil::plant
+}  // namespace auvsil::vehicle

@@ -1,4 +1,4 @@
-#include "auvsil/gnc/vehicle_adapter.hpp"
+#include "auvsil/gnc/design_model.hpp"
 
 #include <cmath>
 
@@ -6,8 +6,8 @@
 
 namespace auvsil::gnc {
 
-VehicleDesignData design_data_from_vehicle(const plant::VehicleParams& p, double u0_mps) {
-  const plant::LinearisedRotation lin = plant::linearise_rotation(p, u0_mps);
+VehicleDesignData design_data_from_vehicle(const vehicle::VehicleParams& p, double u0_mps) {
+  const vehicle::LinearisedRotation lin = vehicle::linearise_rotation(p, u0_mps);
   VehicleDesignData d;
   auto& a = d.params;
   a.u0_mps = u0_mps;
@@ -28,26 +28,26 @@ VehicleDesignData design_data_from_vehicle(const plant::VehicleParams& p, double
   a.validate();
   d.propeller_rps_per_mps = lin.propeller_rps > 0.0
                                 ? lin.propeller_rps / u0_mps
-                                : plant::propeller_rps_for_speed(p, u0_mps) / u0_mps;
+                                : vehicle::propeller_rps_for_speed(p, u0_mps) / u0_mps;
   return d;
 }
 
 }  // namespace auvsil::gnc
 
 #include "auvsil/math/rotation.hpp"
-#include "auvsil/plant/model.hpp"
+#include "auvsil/vehicle/model.hpp"
 
 namespace auvsil::gnc {
 
-double plant_roll_rest(const plant::VehicleParams& p, const NavState& s, double vdot_mps2) {
-  plant::Vector6d nu;
+double design_roll_rest(const vehicle::VehicleParams& p, const NavState& s, double vdot_mps2) {
+  vehicle::Vector6d nu;
   nu << s.u_mps, s.v_mps, s.w_mps, s.p_radps, s.q_radps, s.r_radps;
-  const plant::Matrix6d M = p.mass_matrix();
-  const plant::Vector6d c = plant::coriolis_force(M, nu);
-  const plant::Vector6d d = plant::damping_force(p, nu);
-  const plant::Vector6d g =
-      plant::restoring_force(p, math::rotation_body_to_ned(s.roll_rad, s.pitch_rad, s.yaw_rad));
-  const plant::Vector6d prop = plant::propeller_force(p, s.propeller_rps, s.u_mps);
+  const vehicle::Matrix6d M = p.mass_matrix();
+  const vehicle::Vector6d c = vehicle::coriolis_force(M, nu);
+  const vehicle::Vector6d d = vehicle::damping_force(p, nu);
+  const vehicle::Vector6d g =
+      vehicle::restoring_force(p, math::rotation_body_to_ned(s.roll_rad, s.pitch_rad, s.yaw_rad));
+  const vehicle::Vector6d prop = vehicle::propeller_force(p, s.propeller_rps, s.u_mps);
   return M(3, 1) * vdot_mps2 + c(3) + d(3) + g(3) - prop(3);
 }
 

@@ -11,7 +11,7 @@
 
 #include "auvsil/config/yaml.hpp"
 
-namespace auvsil::sensors {
+namespace auvsil::vehicle {
 
 // Gravity of the flat-Earth NED frame used by the emulator and the navigation [m/s^2]
 // (standard gravity; the plant's kinematics need no gravity model of their own here).
@@ -60,4 +60,4 @@ NavSensorSpec parse_nav_sensor_spec(const config::Node& root);
 NavSensorSpec load_nav_sensor_spec(const std::string& path,
                                    const YAML::Node& overrides = YAML::Node());
 
-}  // namespace auvsil::sensors
+}  // namespace auvsil::vehicle

@@ -1,9 +1,9 @@
-#include "auvsil/sensors/nav_sensors_config.hpp"
+#include "auvsil/vehicle/nav_sensors_config.hpp"
 
 #include <cmath>
 #include <numbers>
 
-namespace auvsil::sensors {
+namespace auvsil::vehicle {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
@@ -84,4 +84,4 @@ NavSensorSpec load_nav_sensor_spec(const std::string& path, const YAML::Node& ov
                                             path + " (+ scenario nav_sensors:)"));
 }
 
-}  // namespace auvsil::sensors
+}  // namespace auvsil::vehicle

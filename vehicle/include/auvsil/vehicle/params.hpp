@@ -1,5 +1,6 @@
-// Vehicle parameters of the 6-DOF plant (thesis chapter 3), loaded from
-// config/vehicle/hugin1000.yaml. Hydrodynamic derivatives carry SNAME names
+// Vehicle parameters of the 6-DOF model (thesis chapter 3). The plant integrates them as the
+// truth (config/vehicle/hugin1000.yaml); gnc designs its controllers on its own copy, the
+// design model (config/gnc/design_model.yaml), whose values may differ. Hydrodynamic derivatives carry SNAME names
 // and SNAME signs (a damping derivative is negative: Y_uv < 0 means a force
 // opposing sway). Every value's source is written next to it in the YAML file.
 #pragma once
@@ -9,9 +10,8 @@
 
 #include <Eigen/Core>
 
-#include "auvsil/config/yaml.hpp"
 
-namespace auvsil::plant {
+namespace auvsil::vehicle {
 
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
 using Vector6d = Eigen::Matrix<double, 6, 1>;
@@ -100,22 +100,6 @@ struct LinearisedRotation {
   Eigen::Matrix<double, 6, 4> B = Eigen::Matrix<double, 6, 4>::Zero();
 };
 
-// Node-level settings kept in the vehicle file's `node` section.
-struct PlantNodeSettings {
-  double stale_command_s = 0.5;             // report ACTUATOR_CMD missing for longer than this
-  double clearance_max_distance_m = 200.0;  // search radius of the truth clearance query
-  double report_interval_s = 5.0;           // least time between two stderr reports of one kind
-};
-
-// Reads and validates a vehicle file; throws runtime::ConfigError naming file, key and range.
-// `overrides` (a scenario's `plant:` block, same layout as the file) replaces keys first.
-VehicleParams load_vehicle(const std::string& path, const YAML::Node& overrides = YAML::Node());
-// Same from a parsed document.
-VehicleParams parse_vehicle(const config::Node& root);
-PlantNodeSettings parse_node_settings(const config::Node& root);
-// Deep merge of two YAML maps (values of `over` win); used for scenario overrides.
-YAML::Node merge_yaml(const YAML::Node& base, const YAML::Node& over);
-
 // Steady straight-ahead propeller rate giving surge speed u (fins 0, no current).
 double propeller_rps_for_speed(const VehicleParams& p, double u_mps);
 // Steady straight-ahead surge speed for propeller rate n.
@@ -123,4 +107,4 @@ double speed_for_propeller_rps(const VehicleParams& p, double n_rps);
 
 LinearisedRotation linearise_rotation(const VehicleParams& p, double u0_mps);
 
-}  // namespace auvsil::plant
+}  // namespace auvsil::vehicle

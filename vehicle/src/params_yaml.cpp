@@ -1,11 +1,11 @@
-#include "auvsil/plant/params.hpp"
+#include "auvsil/vehicle/params_yaml.hpp"
 
 #include <cmath>
 #include <numbers>
 
 #include <Eigen/LU>
 
-namespace auvsil::plant {
+namespace auvsil::vehicle {
 
 namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
@@ -19,24 +19,12 @@ double deriv(const config::Node& n, const std::string& key, int sign) {
 }
 }  // namespace
 
-YAML::Node merge_yaml(const YAML::Node& base, const YAML::Node& over) {
-  if (!over.IsDefined() || over.IsNull()) return YAML::Clone(base);
-  if (!base.IsDefined() || !base.IsMap() || !over.IsMap()) return YAML::Clone(over);
-  YAML::Node out = YAML::Clone(base);
-  for (const auto& kv : over) {
-    const std::string key = kv.first.as<std::string>();
-    const YAML::Node b = base[key];
-    out[key] = b.IsDefined() ? merge_yaml(b, kv.second) : YAML::Clone(kv.second);
-  }
-  return out;
-}
-
 VehicleParams load_vehicle(const std::string& path, const YAML::Node& overrides) {
   config::Node file = config::Node::load_file(path);
   if (overrides.IsDefined() && !overrides.IsNull()) {
     if (!overrides.IsMap())
       throw config::ConfigError(path + ": plant override block must be a map");
-    file = config::Node(merge_yaml(file.yaml(), overrides), path);
+    file = config::Node(config::merge_yaml(file.yaml(), overrides), path);
   }
   return parse_vehicle(file);
 }
@@ -149,90 +137,31 @@ VehicleParams parse_vehicle(const config::Node& root) {
   return p;
 }
 
-PlantNodeSettings parse_node_settings(const config::Node& root) {
-  PlantNodeSettings s;
-  if (auto n = root.maybe_child("node")) {
-    n->only_keys({"stale_command_s", "clearance_max_distance_m", "report_interval_s"});
-    s.stale_command_s = n->number_or("stale_command_s", s.stale_command_s, 0.02, 60.0);
-    s.clearance_max_distance_m =
-        n->number_or("clearance_max_distance_m", s.clearance_max_distance_m, 1.0, 1e4);
-    s.report_interval_s = n->number_or("report_interval_s", s.report_interval_s, 0.0, 3600.0);
+DesignModel load_design_model(const std::string& path, const YAML::Node& overrides) {
+  config::Node file = config::Node::load_file(path);
+  if (overrides.IsDefined() && !overrides.IsNull()) {
+    if (!overrides.IsMap())
+      throw config::ConfigError(path + ": design_model override block must be a map");
+    file = config::Node(config::merge_yaml(file.yaml(), overrides), path);
   }
-  return s;
+  DesignModel d;
+  const auto point = file.child("design_point");
+  point.only_keys({"surge_speed_mps"});
+  d.u0_mps = point.number("surge_speed_mps", 0.5, 5.0);
+  // The rest is a vehicle file without the plant's own sections.
+  YAML::Node vehicle = YAML::Clone(file.yaml());
+  vehicle.remove("design_point");
+  for (const char* plant_only : {"current", "node"}) {
+    if (vehicle[plant_only])
+      throw config::ConfigError(file.where(plant_only) +
+                                ": the plant's own section, not part of a design model");
+  }
+  d.params = parse_vehicle(config::Node(vehicle, file.file()));
+  return d;
 }
 
-Matrix6d VehicleParams::rigid_body_mass() const {
-  // eq. 3.2.4, first matrix: [m I, -m S(r_g); m S(r_g), I_O].
-  const double m = mass_kg;
-  const double xg = r_g_m.x(), yg = r_g_m.y(), zg = r_g_m.z();
-  Matrix6d M = Matrix6d::Zero();
-  M.topLeftCorner<3, 3>() = m * Eigen::Matrix3d::Identity();
-  Eigen::Matrix3d S;
-  S << 0, -zg, yg, zg, 0, -xg, -yg, xg, 0;
-  M.topRightCorner<3, 3>() = -m * S;
-  M.bottomLeftCorner<3, 3>() = m * S;
-  M.bottomRightCorner<3, 3>() = inertia_kgm2;
-  return M;
+std::string design_model_path(const std::string& config_dir) {
+  return config_dir + "/gnc/design_model.yaml";
 }
 
-Matrix6d VehicleParams::added_mass() const {
-  // eq. 3.2.4, second matrix, for a body with port/starboard and top/bottom symmetry.
-  Matrix6d A = Matrix6d::Zero();
-  A.diagonal() << -X_udot, -Y_vdot, -Z_wdot, -K_pdot, -M_qdot, -N_rdot;
-  A(1, 5) = A(5, 1) = -Y_rdot;
-  A(2, 4) = A(4, 2) = -Z_qdot;
-  return A;
-}
-
-Matrix64d VehicleParams::fin_lift_matrix() const {
-  // eq. 3.2.20; fins at x = -lx (aft). Yaw row: N = x F_y = -Y lx for both vertical fins
-  // (the seed's yaw row gives them opposite signs, which contradicts its sway row).
-  const double Y = Y_du2, Z = Z_du2, lx = fin_lx_m, ly = fin_ly_m, lz = fin_lz_m;
-  Matrix64d B = Matrix64d::Zero();
-  B.row(1) << Y, Y, 0, 0;
-  B.row(2) << 0, 0, Z, Z;
-  B.row(3) << Y * lz, -Y * lz, -Z * ly, Z * ly;
-  B.row(4) << 0, 0, Z * lx, Z * lx;
-  B.row(5) << -Y * lx, -Y * lx, 0, 0;
-  return B;
-}
-
-double speed_for_propeller_rps(const VehicleParams& p, double n) {
-  // T_nn n|n| - T_nu |n| u + X_u|u| u|u| = 0 for u >= 0 (n >= 0).
-  const double a = -p.X_uabsu, b = p.T_nu * std::abs(n), c = -p.T_nn * n * std::abs(n);
-  if (n <= 0.0 || a <= 0.0) return 0.0;
-  return (-b + std::sqrt(b * b - 4.0 * a * c)) / (2.0 * a);
-}
-
-double propeller_rps_for_speed(const VehicleParams& p, double u) {
-  if (u <= 0.0) return 0.0;
-  // T_nn n^2 - T_nu u n - a u^2 = 0, n > 0.
-  const double a = -p.X_uabsu;
-  const double b = p.T_nu * u;
-  return (b + std::sqrt(b * b + 4.0 * p.T_nn * a * u * u)) / (2.0 * p.T_nn);
-}
-
-LinearisedRotation linearise_rotation(const VehicleParams& p, double u0) {
-  LinearisedRotation L;
-  L.u0_mps = u0;
-  const Matrix6d M = p.mass_matrix();
-  L.mass = M.bottomRightCorner<3, 3>().diagonal().asDiagonal();
-  const double au = std::abs(u0);
-  L.damping.diagonal() << -p.K_up * au, -p.M_uq * au, -p.N_ur * au;
-  L.zg_w_nm = p.r_g_m.z() * p.weight_n - p.r_b_m.z() * p.buoyancy_n;
-  L.fin_torque_per_rad = p.fin_lift_matrix().bottomRows<3>() * u0 * au;
-  L.propeller_rps = propeller_rps_for_speed(p, u0);
-  const double n = L.propeller_rps;
-  L.propeller_torque_nm = p.Q_nn * n * std::abs(n) - p.Q_nu * std::abs(n) * u0;
-  const Eigen::Matrix3d Minv = L.mass.inverse();
-  L.A.topLeftCorner<3, 3>() = -Minv * L.damping;
-  Eigen::Matrix3d G = Eigen::Matrix3d::Zero();
-  G(0, 0) = L.zg_w_nm;  // roll stiffness
-  G(1, 1) = L.zg_w_nm;  // pitch stiffness (eq. 5.1.8)
-  L.A.topRightCorner<3, 3>() = -Minv * G;
-  L.A.bottomLeftCorner<3, 3>() = Eigen::Matrix3d::Identity();  // eq. 5.1.10
-  L.B.topRows<3>() = Minv * L.fin_torque_per_rad;
-  return L;
-}
-
-}  // namespace auvsil::plant
+}  // namespace auvsil::vehicle

@@ -12,9 +12,9 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "auvsil/plant/params.hpp"
+#include "auvsil/vehicle/params.hpp"
 
-namespace auvsil::plant {
+namespace auvsil::vehicle {
 
 using Vector13d = Eigen::Matrix<double, 13, 1>;
 
@@ -80,4 +80,4 @@ class VehicleModel {
   Matrix64d B_l_;
 };
 
-}  // namespace auvsil::plant
+}  // namespace auvsil::vehicle

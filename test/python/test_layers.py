@@ -1,0 +1,138 @@
+"""The layers of docs/design.md ("Layers"), held by the build itself.
+
+Low to high: common/ and lcmtypes/ (depend on nothing of ours), vehicle/ (the vehicle
+description shared by the components), the components plant/, sensors/, gnc/ and cas/ (each
+depends on the layers below and on no other component), apps/ (programs that assemble
+components). A lower layer that links or includes a higher one, or a component that reaches
+into another, fails here.
+
+The link graph is CMake's own (its file API, codemodel v2, read from the test build); the
+include graph is read from the sources.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import subprocess
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[2]
+COMPONENTS = ("plant", "sensors", "gnc", "cas")
+# Header folder (auvsil/<name>/...) -> the source folder that owns it.
+HEADER_OWNER = {
+    "config": "common", "math": "common", "faults": "common", "runtime": "common",
+    "world": "common", "vehicle": "vehicle", "plant": "plant", "sensors": "sensors",
+    "gnc": "gnc", "cas": "cas",
+}
+
+
+def layer_of(part: str) -> int:
+    if part in ("common", "lcmtypes"):
+        return 0
+    if part == "vehicle":
+        return 1
+    if part in COMPONENTS:
+        return 2
+    if part == "apps":
+        return 3
+    raise AssertionError(f"{part}: not in the layer table of docs/design.md")
+
+
+def may_use(user: str, used: str) -> bool:
+    """Whether code in folder `user` may link or include code of folder `used`."""
+    if user == used:
+        return True
+    if user in COMPONENTS and used in COMPONENTS:
+        return False  # components are peers: they meet on the bus, not in the linker
+    return layer_of(used) < layer_of(user)
+
+
+def part_of(source: Path) -> str | None:
+    rel = source.resolve().relative_to(REPO)
+    top = rel.parts[0]
+    if top == "build":
+        return "lcmtypes"  # generated lcm types
+    if top in ("test", "tools"):
+        return None
+    return top
+
+
+def test_the_layer_rule_refuses_what_it_should():
+    assert may_use("gnc", "vehicle") and may_use("plant", "common") and may_use("apps", "cas")
+    assert not may_use("gnc", "plant") and not may_use("cas", "gnc")
+    assert not may_use("common", "vehicle") and not may_use("vehicle", "plant")
+    assert not may_use("sensors", "apps")
+
+
+def _codemodel(build: Path) -> list[dict]:
+    query = build / ".cmake" / "api" / "v1" / "query" / "codemodel-v2"
+    reply = build / ".cmake" / "api" / "v1" / "reply"
+    if not query.exists() or not reply.exists():
+        query.parent.mkdir(parents=True, exist_ok=True)
+        query.touch()
+        subprocess.run(["cmake", str(build)], check=True, capture_output=True, timeout=300)
+    index = max(reply.glob("index-*.json"))
+    model = json.loads((reply / json.loads(index.read_text())["reply"]["codemodel-v2"][
+        "jsonFile"]).read_text())
+    targets = []
+    for t in model["configurations"][0]["targets"]:
+        targets.append(json.loads((reply / t["jsonFile"]).read_text()))
+    return targets
+
+
+@pytest.fixture(scope="module")
+def targets():
+    build = Path(os.environ.get("AUVSIL_BUILD_DIR", REPO / "build" / "release"))
+    if not (build / "CMakeCache.txt").exists():
+        pytest.skip(f"no configured build in {build}")
+    return _codemodel(build)
+
+
+def test_no_target_links_a_higher_layer_or_a_peer_component(targets):
+    by_id = {t["id"]: t for t in targets}
+
+    def part(t):
+        src = t.get("paths", {}).get("source", ".")
+        top = Path(src).parts[0] if src != "." else "."
+        return None if top in ("test", ".") else top
+
+    bad = []
+    checked = 0
+    for t in targets:
+        user = part(t)
+        if user is None:
+            continue
+        for dep in t.get("dependencies", []):
+            used = part(by_id[dep["id"]])
+            if used is None:
+                continue
+            checked += 1
+            if not may_use(user, used):
+                bad.append(f"{t['name']} ({user}) -> {by_id[dep['id']]['name']} ({used})")
+    assert checked > 50, "the link graph looks empty: the file API reply was not read"
+    assert not bad, "links against the layers:\n" + "\n".join(sorted(bad))
+
+
+INCLUDE = re.compile(r'^\s*#\s*include\s+"auvsil/([a-z_]+)/', re.M)
+
+
+def test_no_source_includes_a_higher_layer_or_a_peer_component():
+    bad = []
+    seen = 0
+    for top in ("common", "vehicle", *COMPONENTS, "apps"):
+        for f in sorted((REPO / top).rglob("*")):
+            if f.suffix not in (".cpp", ".hpp", ".h"):
+                continue
+            user = part_of(f)
+            for folder in INCLUDE.findall(f.read_text(errors="replace")):
+                seen += 1
+                used = HEADER_OWNER.get(folder)
+                assert used is not None, f"{f}: auvsil/{folder}/ has no owner in this test"
+                if not may_use(user, used):
+                    bad.append(f"{f.relative_to(REPO)} includes auvsil/{folder}/ ({used})")
+    assert seen > 100
+    assert not bad, "includes against the layers:\n" + "\n".join(bad)
