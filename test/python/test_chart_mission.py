@@ -14,12 +14,12 @@ import pyproj
 import pytest
 import yaml
 from auvsil.charts import LocalFrame
+from auvsil.grid import read_asc
 from auvsil.scenario import (
     ScenarioError,
     load_scenario,
     mission_from_csv,
     parse_scenario,
-    read_asc,
     resolve_scenario,
 )
 from conftest import BIN, REPO

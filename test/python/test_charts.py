@@ -16,7 +16,7 @@ import pytest
 import rasterio
 from affine import Affine
 from auvsil.charts import ChartError, LocalFrame, import_chart, import_ice_profile
-from auvsil.scenario import read_asc
+from auvsil.grid import read_asc
 from conftest import REPO
 
 LAT0, LON0 = 60.0, 5.0  # a high latitude: degrees of longitude are half a degree of latitude
@@ -86,7 +86,7 @@ def test_geotiff_in_degrees_lands_where_geodesy_says(tmp_path):
     src = geographic_tif(tmp_path / "sea.tif", positive="up")
     side = import_chart(src, LocalFrame(LAT0, LON0), tmp_path / "out", cell_m=50.0)
     g = read_asc(tmp_path / "out" / "sea.asc")
-    assert g.cellsize == 50.0
+    assert g.cell_m == 50.0
     # The peak is 1.34 km north and 1.67 km east: treating degrees of longitude as degrees of
     # latitude (or ignoring cos(lat)) would put it 1.7 km off; every cell within 5 m of the
     # analytic surface (bilinear between source nodes 222 m apart: ~2.5 m).

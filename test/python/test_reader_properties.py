@@ -4,7 +4,7 @@
   the cut and says ``truncated``; bytes that are not events are skipped up to the next event
   and counted in ``corrupt_bytes``; random damage raises nothing but ``LogError``, and the
   metrics of a damaged log are still computed.
-- ``auvsil.scenario.read_asc`` / ``auvsil.terrain.read_asc``: a cut or damaged grid raises
+- ``auvsil.grid.read_asc`` (the one grid reader of the tools): a cut or damaged grid raises
   ``GridError`` naming the file and the line, or reads back the grid it still is.
 - ``auvsil.scenario.load_scenario``: a damaged scenario raises ``ScenarioError`` naming the
   file, or loads with every value in its documented range.
@@ -20,8 +20,9 @@ import time
 import numpy as np
 import pytest
 import yaml
-from auvsil import logs, metrics, terrain
-from auvsil.scenario import GridError, ScenarioError, load_scenario, parse_scenario, read_asc
+from auvsil import logs, metrics
+from auvsil.grid import GridError, read_asc
+from auvsil.scenario import ScenarioError, load_scenario, parse_scenario
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
@@ -248,16 +249,15 @@ def test_damaged_grids_are_refused_by_name_or_read_as_finite_grids(tmp_path, edi
         text = text[:at] + s + text[at + 1 :]
     p = tmp_path / "damaged.asc"
     p.write_text(text)
-    for reader in (read_asc, terrain.read_asc):
-        try:
-            g = reader(p)
-        except GridError as e:
-            _check_grid_error(e, p)
-            continue
-        z = g.z
-        assert z.ndim == 2 and z.shape[0] >= 2 and z.shape[1] >= 2
-        assert not np.isinf(z).any()
-        assert np.all(np.isnan(z) | (np.abs(z) <= 12_000))
+    try:
+        g = read_asc(p)
+    except GridError as e:
+        _check_grid_error(e, p)
+        return
+    z = g.z
+    assert z.ndim == 2 and z.shape[0] >= 2 and z.shape[1] >= 2
+    assert not np.isinf(z).any()
+    assert np.all(np.isnan(z) | (np.abs(z) <= 12_000))
 
 
 @FAST
@@ -305,7 +305,7 @@ def test_binary_and_directory_grids_are_grid_errors(tmp_path):
     with pytest.raises(GridError, match=r"bin.asc:3: not a text grid"):
         read_asc(p)
     with pytest.raises(GridError, match="is a directory"):
-        terrain.read_asc(tmp_path)
+        read_asc(tmp_path)
 
 
 # ---- scenarios ----------------------------------------------------------------------

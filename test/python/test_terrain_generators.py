@@ -134,12 +134,15 @@ def test_write_asc_format_and_nodata(tmp_path):
         T.write_asc(tmp_path / "bad.asc", T.Grid(np.ones((2, 2)), 0.0, 0, 0))
 
 
-def test_read_by_the_scenario_reader_too():
-    from auvsil.scenario import read_asc
+def test_one_grid_reader_and_one_grid_class_for_every_tool():
+    from auvsil import charts, grid, plot, scenario
 
-    g = read_asc(COMMITTED_DIR / "rugged_terrain_bottom.asc")
-    mine = T.read_asc(COMMITTED_DIR / "rugged_terrain_bottom.asc")
-    assert np.allclose(np.asarray(g.z), mine.z)
+    assert T.read_asc is grid.read_asc and scenario.read_asc is grid.read_asc
+    assert plot.read_asc is grid.read_asc
+    assert T.Grid is grid.Grid and charts.Grid is grid.Grid and plot.Grid is grid.Grid
+    assert T.write_asc is grid.write_asc and charts.write_asc is grid.write_asc
+    g = grid.read_asc(COMMITTED_DIR / "rugged_terrain_bottom.asc")
+    assert isinstance(g, grid.Grid) and g.z.shape == (101, 71)
 
 
 def _sonar_binary():

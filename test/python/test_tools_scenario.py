@@ -5,7 +5,8 @@ import math
 import numpy as np
 import pytest
 import yaml
-from auvsil.scenario import ScenarioError, load_scenario, parse_scenario, read_asc
+from auvsil.grid import read_asc
+from auvsil.scenario import ScenarioError, load_scenario, parse_scenario
 
 GRID = """ncols 3
 nrows 2

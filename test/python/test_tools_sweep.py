@@ -192,7 +192,8 @@ def test_bad_spec_is_reported(tmp_path):
 
 def test_generated_terrain_with_random_obstacles(spec_file, tmp_path):
     pytest.importorskip("auvsil.terrain")
-    from auvsil.scenario import load_scenario, read_asc
+    from auvsil.grid import read_asc
+    from auvsil.scenario import load_scenario
 
     spec = sweep.load_spec(spec_file)
     spec["vary"] = {

@@ -13,9 +13,10 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 from auvsil import viewer
+from auvsil.grid import Grid
 from auvsil.logs import read_log
 from auvsil.report import write_run_report
-from auvsil.scenario import Grid, load_scenario
+from auvsil.scenario import load_scenario
 from conftest import REPO
 
 GOLDEN = REPO / "test" / "golden" / "smoke_flat_30s.lcmlog"
@@ -74,7 +75,7 @@ def test_large_terrain_is_decimated_to_its_own_nodes():
     import plotly.graph_objects as go
 
     z = np.arange(1000 * 800, dtype=float).reshape(1000, 800)
-    g = Grid(z, 500.0 - 1.0 * np.arange(1000), np.arange(800.0), 1.0)
+    g = Grid(z, 1.0, 500.0 - 999.0, 0.0)  # rows from north 500 m down, 1 m cells
     s = viewer._surface(go, g, "bottom", "deep_r", 1.0, True)
     assert np.shape(s.z) == (200, 160)  # every 5th row and column
     assert np.asarray(s.z)[1, 1] == z[5, 5] and np.asarray(s.x)[1] == 5.0

@@ -30,7 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .terrain import Grid, write_asc
+from .grid import Grid, write_asc
 
 RESAMPLING = ("bilinear", "cubic", "nearest", "average")
 #: How raster sources are read: suffix -> GDAL driver family (told apart by rasterio).

@@ -40,9 +40,10 @@ import numpy as np  # noqa: E402
 from matplotlib.collections import LineCollection  # noqa: E402
 from matplotlib.colors import LightSource  # noqa: E402
 
+from .grid import Grid, read_asc  # noqa: E402
 from .logs import Log, LogError, read_log  # noqa: E402
 from .metrics import DEFAULT_CRITICAL_DISTANCE_M, MODE_NAMES, nav_errors, nav_nees  # noqa: E402
-from .scenario import Grid, ScenarioError, load_scenario, read_asc  # noqa: E402
+from .scenario import ScenarioError, load_scenario  # noqa: E402
 
 MODE_COLOURS = {0: "#7f7f7f", 1: "#1f77b4", 2: "#d62728", 3: "#9467bd", 4: "#2ca02c",
                 5: "#ff7f0e", -1: "#000000"}
@@ -185,7 +186,7 @@ def plot_top(rd: RunData, path: Path):
         ls = LightSource(azdeg=315, altdeg=45)
         z = np.where(np.isfinite(g.z), g.z, np.nanmin(g.z))
         rgb = ls.shade(z, cmap=plt.get_cmap("gist_earth"), vert_exag=2.0, blend_mode="soft",
-                       dx=g.cellsize, dy=g.cellsize)
+                       dx=g.cell_m, dy=g.cell_m)
         ax.imshow(rgb, extent=g.extent, origin="upper", zorder=0)
         sm = plt.cm.ScalarMappable(cmap="gist_earth",
                                    norm=plt.Normalize(np.nanmin(g.z), np.nanmax(g.z)))

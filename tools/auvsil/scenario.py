@@ -1,15 +1,10 @@
-"""Scenario YAML loader (DESIGN.md "Scenario YAML") and an ESRI ASCII grid reader.
+"""Scenario YAML loader (DESIGN.md "Scenario YAML").
 
 ``load_scenario(path)`` validates like the C++ loader (common/config/src/scenario.cpp):
 the same keys, defaults and ranges; degrees converted once (``heading_rad``);
 terrain paths resolved relative to the scenario file. A bad value raises
-``ScenarioError`` naming the file, the key and the allowed range.
-
-``read_asc(path)`` reads an ESRI ASCII grid (``.asc``): elevation positive up,
-``xllcorner`` = east, ``yllcorner`` = north, first data row northernmost, values
-at cell centres, NODATA -> NaN (for an ice grid: open water). It is as strict as the
-C++ parser (``parse_asc_text``): a malformed grid raises ``GridError`` (a
-``ScenarioError``) naming the file, the line and the field.
+``ScenarioError`` naming the file, the key and the allowed range. The grids it names are
+read by ``auvsil.grid``.
 """
 
 from __future__ import annotations
@@ -19,13 +14,10 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import numpy as np
 import yaml
 
-
-class ScenarioError(ValueError):
-    """A scenario or grid file is missing or invalid; the message names file and key."""
-
+from .errors import ScenarioError
+from .grid import read_asc
 
 _TOP_KEYS = {"name", "description", "terrain", "start", "waypoints", "cas", "current",
              "max_time_s", "seed", "autopilot", "autopilot_priority", "reference_steps",
@@ -317,236 +309,6 @@ def load_scenario(path) -> Scenario:
     except (ValueError, RecursionError) as e:  # e.g. an impossible date, absurd nesting
         raise ScenarioError(f"{path}: not a usable YAML document: {e}") from None
     return parse_scenario(data, path)
-
-
-# ---------------------------------------------------------------------------
-# ESRI ASCII grids
-
-
-@dataclass
-class Grid:
-    """A grid of samples at cell centres; ``z[i, j]`` at (north[i], east[j]), row 0 northernmost."""
-
-    z: np.ndarray        # (nrows, ncols) elevation [m], positive up; NaN = NODATA
-    north: np.ndarray    # (nrows,) cell-centre north [m], decreasing
-    east: np.ndarray     # (ncols,) cell-centre east [m], increasing
-    cellsize: float
-    path: Path | None = None
-
-    @property
-    def extent(self):
-        """(east_min, east_max, north_min, north_max) of the cell edges, for imshow."""
-        h = self.cellsize / 2
-        return (self.east[0] - h, self.east[-1] + h, self.north[-1] - h, self.north[0] + h)
-
-    def sample(self, north_m, east_m) -> np.ndarray:
-        """Bilinear interpolation at points; NaN outside the grid or next to NODATA."""
-        north_m = np.asarray(north_m, float)
-        east_m = np.asarray(east_m, float)
-        fi = (self.north[0] - north_m) / self.cellsize  # fractional row
-        fj = (east_m - self.east[0]) / self.cellsize
-        nr, nc = self.z.shape
-        inside = (fi >= 0) & (fi <= nr - 1) & (fj >= 0) & (fj <= nc - 1)
-        i0 = np.clip(np.floor(fi).astype(int), 0, max(nr - 2, 0))
-        j0 = np.clip(np.floor(fj).astype(int), 0, max(nc - 2, 0))
-        i1 = np.minimum(i0 + 1, nr - 1)
-        j1 = np.minimum(j0 + 1, nc - 1)
-        a = np.clip(fi - i0, 0, 1)
-        b = np.clip(fj - j0, 0, 1)
-        z = self.z
-        v = np.zeros(np.broadcast(a, b).shape)
-        for w, zz in (((1 - a) * (1 - b), z[i0, j0]), ((1 - a) * b, z[i0, j1]),
-                      (a * (1 - b), z[i1, j0]), (a * b, z[i1, j1])):
-            v = v + np.where(w > 0, w * zz, 0.0)  # a corner of weight 0 may be NODATA
-        return np.where(inside, v, np.nan)
-
-
-#: What the grid readers accept: the limits of the C++ parser (common/world, AscLimits).
-ASC_MAX_CELLS = 50_000_000
-ASC_MAX_DIM = 100_000
-ASC_MAX_ABS_COORDINATE_M = 1e7
-ASC_MAX_ABS_ELEVATION_M = 12_000.0
-ASC_CELL_RANGE_M = (1e-3, 1e5)
-_ASC_KEYS = ("ncols", "nrows", "xllcorner", "xllcenter", "yllcorner", "yllcenter", "cellsize",
-             "nodata_value")
-
-
-class GridError(ScenarioError):
-    """A grid file that cannot be used; the message names the file, the line and the field."""
-
-
-@dataclass
-class AscData:
-    """An ESRI ASCII grid as written: ``z[row, col]``, row 0 northernmost, NaN for NODATA."""
-
-    z: np.ndarray
-    cellsize: float
-    xll: float  # east of the lower-left corner, or of its cell centre when ll_is_center
-    yll: float  # north of the lower-left corner (or cell centre)
-    ll_is_center: bool
-    nodata: float | None
-
-    @property
-    def west_center_m(self) -> float:
-        return self.xll + (0.0 if self.ll_is_center else 0.5 * self.cellsize)
-
-    @property
-    def south_center_m(self) -> float:
-        return self.yll + (0.0 if self.ll_is_center else 0.5 * self.cellsize)
-
-
-def _asc_number(tok: str) -> float | None:
-    """A finite number spelt as the C++ parser takes it (no '_', no hex, no nan/inf)."""
-    if not tok or "_" in tok or not tok.isascii():
-        return None
-    try:
-        v = float(tok)
-    except ValueError:
-        return None
-    return v if math.isfinite(v) else None
-
-
-def _is_data_line(first: str) -> bool:
-    return (_asc_number(first) is not None or first[0] in "+-." or first[0].isdigit()
-            or first.lower() in ("nan", "inf"))
-
-
-def parse_asc_text(text: str, source) -> AscData:
-    """The strict reader of the C++ side (common/world/src/asc.cpp) in Python: header
-    ``key value`` lines (ncols, nrows, xll/yllcorner or xll/yllcenter, cellsize, optional
-    NODATA_value), then exactly nrows rows of exactly ncols finite numbers. GridError names
-    ``source``, the line and the field; a header that claims more cells than the limits is
-    refused before anything is allocated for them."""
-    lines = text.split("\n")
-
-    def fail(lineno: int, msg: str):
-        raise GridError(f"{source}:{lineno}: {msg}")
-
-    head: dict[str, float] = {}
-    k = 0
-    while True:
-        if k >= len(lines):
-            fail(k, "unexpected end of file in the header (no data rows)")
-        parts = lines[k].split()
-        if not parts:
-            k += 1
-            continue
-        if _is_data_line(parts[0]):
-            break
-        if len(parts) != 2:
-            fail(k + 1, f"header line must be 'key value', got {lines[k].strip()!r}")
-        key = parts[0].lower()
-        if key not in _ASC_KEYS:
-            fail(k + 1, f"unknown header key {parts[0]!r} (allowed: ncols, nrows, xllcorner, "
-                        "yllcorner, xllcenter, yllcenter, cellsize, NODATA_value)")
-        if key in head or (key[:3] in ("xll", "yll")
-                           and any(h.startswith(key[:3]) for h in head)):
-            fail(k + 1, f"duplicate header key {parts[0]!r}")
-        v = _asc_number(parts[1])
-        if v is None:
-            fail(k + 1, f"{key} is not a finite number: {parts[1]!r}")
-        if key in ("ncols", "nrows"):
-            if v != int(v):
-                fail(k + 1, f"{key} is not an integer: {parts[1]!r}")
-            if v < 2:
-                fail(k + 1, f"{key} must be >= 2, got {int(v)}")
-            if v > ASC_MAX_DIM:
-                fail(k + 1, f"{key} {int(v)} exceeds the limit {ASC_MAX_DIM}")
-        elif key == "cellsize":
-            lo, hi = ASC_CELL_RANGE_M
-            if v <= 0:
-                fail(k + 1, f"cellsize must be > 0, got {parts[1]}")
-            if not lo <= v <= hi:
-                fail(k + 1, f"cellsize {v:g} outside [{lo:g}, {hi:g}] m")
-        elif key != "nodata_value" and abs(v) > ASC_MAX_ABS_COORDINATE_M:
-            fail(k + 1, f"{key} is absurdly large")
-        head[key] = v
-        k += 1
-    for req, name in (("ncols", "ncols"), ("nrows", "nrows"), ("xll", "xllcorner/xllcenter"),
-                      ("yll", "yllcorner/yllcenter"), ("cellsize", "cellsize")):
-        if not any(h.startswith(req) for h in head):
-            fail(k + 1, f"header lacks {name}")
-    x_center, y_center = "xllcenter" in head, "yllcenter" in head
-    if x_center != y_center:
-        fail(k + 1, "mixes xll/yll corner and center")
-    nc, nr, cs = int(head["ncols"]), int(head["nrows"]), head["cellsize"]
-    if nc * nr > ASC_MAX_CELLS:
-        fail(k + 1, f"grid of {nc * nr} cells exceeds the limit {ASC_MAX_CELLS}")
-    if max(nc, nr) * cs > ASC_MAX_ABS_COORDINATE_M:
-        fail(k + 1, "grid extent is absurdly large")
-    rows: list[list[str]] = []
-    where: list[int] = []
-    for i in range(k, len(lines)):
-        toks = lines[i].split()
-        if not toks:
-            continue
-        if len(rows) >= nr:
-            fail(i + 1, f"more than nrows = {nr} data rows")
-        if len(toks) != nc:
-            fail(i + 1, f"data row {len(rows) + 1} has {len(toks)} values, ncols = {nc}")
-        rows.append(toks)
-        where.append(i + 1)
-    if len(rows) < nr:
-        fail(len(lines), f"only {len(rows)} data rows, nrows = {nr}")
-    nodata = head.get("nodata_value")
-    try:
-        if any("_" in t for r in rows for t in r):
-            raise ValueError
-        z = np.array(rows, dtype=float)
-        bad = ~np.isfinite(z)
-    except ValueError:
-        bad = None
-    if bad is None or bad.any():  # find the first offender for the message
-        for r, toks in enumerate(rows):
-            for c, t in enumerate(toks):
-                if _asc_number(t) is None:
-                    fail(where[r], f"value {c + 1} {t!r} is not a finite number")
-    if nodata is not None:
-        hole = z == nodata
-        z[hole] = np.nan
-    else:
-        hole = np.zeros(z.shape, bool)
-    absurd = ~hole & (np.abs(np.nan_to_num(z)) > ASC_MAX_ABS_ELEVATION_M)
-    if absurd.any():
-        r, c = (int(i) for i in np.argwhere(absurd)[0])
-        fail(where[r], f"value {rows[r][c]} is an absurd elevation "
-                       f"(|v| > {ASC_MAX_ABS_ELEVATION_M:g} m)")
-    return AscData(z, cs, head.get("xllcorner", head.get("xllcenter")),
-                   head.get("yllcorner", head.get("yllcenter")), x_center, nodata)
-
-
-def read_asc_file(path) -> AscData:
-    """parse_asc_text of a file; GridError for a missing, unreadable or binary file."""
-    path = Path(path)
-    try:
-        if path.is_dir():
-            raise GridError(f"{path}: grid file is a directory, not a file")
-        if path.exists() and not path.is_file():  # a FIFO or a device would block or never end
-            raise GridError(f"{path}: grid file is not a regular file")
-        data = path.read_bytes()
-    except OSError as e:
-        raise GridError(f"{path}: grid cannot be read: {e.strerror}") from e
-    try:
-        text = data.decode("ascii")
-    except UnicodeDecodeError as e:
-        line = data[:e.start].count(b"\n") + 1
-        raise GridError(f"{path}:{line}: not a text grid (byte {data[e.start]:#04x} at offset "
-                        f"{e.start})") from None
-    return parse_asc_text(text, path)
-
-
-def read_asc(path) -> Grid:
-    """The grid of an ``.asc`` file (read_asc_file), with its cell-centre coordinates."""
-    path = Path(path)
-    a = read_asc_file(path)
-    nr, nc = a.z.shape
-    east = a.west_center_m + a.cellsize * np.arange(nc)
-    north = a.south_center_m + a.cellsize * np.arange(nr)[::-1]  # first row northernmost
-    return Grid(a.z, north, east, a.cellsize, path)
-
-
-def nrows_ncols(nr, nc) -> str:
-    return f"{nr} rows x {nc} columns"
 
 
 def expand_generator(generator: dict, out_dir, seed: int) -> dict:

@@ -2,7 +2,7 @@
 
 Every generator returns a :class:`Grid` of elevations in metres, positive up,
 on cell centres (DESIGN.md "Terrain"); an ice grid holds the elevation of the
-ice underside (-30 for a 30 m draft) and NaN for open water. ``write_asc``
+ice underside (-30 for a 30 m draft) and NaN for open water. ``auvsil.grid.write_asc``
 writes the ESRI ASCII form the C++ parser (``common/world``) reads; the same
 seed gives the same file byte for byte.
 
@@ -39,112 +39,11 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-NODATA = -9999.0
-
-
-@dataclass
-class Grid:
-    """Elevations z[row, col], row 0 northernmost; cell centres at north[row], east[col]."""
-
-    z: np.ndarray
-    cell_m: float
-    south_m: float  # north of the southernmost cell centre
-    west_m: float  # east of the westernmost cell centre
-
-    @property
-    def north(self) -> np.ndarray:
-        nr = self.z.shape[0]
-        return self.south_m + self.cell_m * np.arange(nr - 1, -1, -1)
-
-    @property
-    def east(self) -> np.ndarray:
-        return self.west_m + self.cell_m * np.arange(self.z.shape[1])
-
-    def mesh(self):
-        """(N, E) arrays shaped like z."""
-        return np.meshgrid(self.north, self.east, indexing="ij")
-
-    def max_gradient_deg(self) -> float:
-        """Steepest slope between neighbouring cell centres [deg] (NaN cells ignored)."""
-        z = self.z
-        dn = np.abs(np.diff(z, axis=0))
-        de = np.abs(np.diff(z, axis=1))
-        m = max(np.nanmax(dn) if dn.size else 0.0, np.nanmax(de) if de.size else 0.0)
-        return math.degrees(math.atan(m / self.cell_m))
-
-    def sample(self, north_m, east_m) -> np.ndarray:
-        """Bilinear value at points (edge values extended outside), as the C++ world does."""
-        north_m = np.asarray(north_m, float)
-        east_m = np.asarray(east_m, float)
-        nr, nc = self.z.shape
-        x = np.clip((north_m - self.south_m) / self.cell_m, 0.0, nr - 1.0)  # from the south
-        y = np.clip((east_m - self.west_m) / self.cell_m, 0.0, nc - 1.0)
-        i0 = np.minimum(np.floor(x).astype(int), nr - 2)
-        j0 = np.minimum(np.floor(y).astype(int), nc - 2)
-        u, v = x - i0, y - j0
-        zs = self.z[::-1]  # row 0 southernmost
-        a00, a10 = zs[i0, j0], zs[i0 + 1, j0]
-        a01, a11 = zs[i0, j0 + 1], zs[i0 + 1, j0 + 1]
-        return a00 * (1 - u) * (1 - v) + a10 * u * (1 - v) + a01 * (1 - u) * v + a11 * u * v
-
-
-# ---- writing and reading -----------------------------------------------------
-
-
-def write_asc(path, grid: Grid, decimals: int = 2) -> Path:
-    """Writes an ESRI ASCII grid (xllcorner/yllcorner, NODATA -9999)."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    nr, nc = grid.z.shape
-    if nr < 2 or nc < 2:
-        raise ValueError("a grid needs at least 2 x 2 cells")
-    if not grid.cell_m > 0:
-        raise ValueError("cell size must be > 0")
-    z = np.round(np.asarray(grid.z, float), decimals)
-    if np.any(np.isinf(z)):
-        raise ValueError("grid holds infinite values")
-    half = 0.5 * grid.cell_m
-    lines = [
-        f"ncols {nc}",
-        f"nrows {nr}",
-        f"xllcorner {_num(grid.west_m - half)}",
-        f"yllcorner {_num(grid.south_m - half)}",
-        f"cellsize {_num(grid.cell_m)}",
-        f"NODATA_value {int(NODATA)}",
-    ]
-    fmt = f"{{:.{decimals}f}}"
-    for row in z:
-        lines.append(
-            " ".join(str(int(NODATA)) if math.isnan(v) else _trim(fmt.format(v)) for v in row)
-        )
-    path.write_text("\n".join(lines) + "\n")
-    return path
-
-
-def _num(v: float) -> str:
-    return _trim(f"{v:.6f}")
-
-
-def _trim(s: str) -> str:
-    if "." in s:
-        s = s.rstrip("0").rstrip(".")
-    return "0" if s in ("-0", "") else s
-
-
-def read_asc(path) -> Grid:
-    """Reads an ESRI ASCII grid (corner or centre form) with the strict reader of
-    auvsil.scenario: a malformed file raises ``auvsil.scenario.GridError`` naming the file,
-    the line and the field."""
-    from .scenario import read_asc_file
-
-    a = read_asc_file(path)
-    return Grid(a.z, a.cellsize, a.south_center_m, a.west_center_m)
-
+from .grid import Grid, read_asc, write_asc
 
 # ---- building blocks -------------------------------------------------------------
 
