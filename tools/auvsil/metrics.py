@@ -27,7 +27,7 @@ min_clearance_m
 critical_violation_s
     Time with ``CLEARANCE_TRUTH.min_m`` below the critical distance: the
     scenario's ``cas.critical_distance_m``, else the last non-zero
-    ``CAS_STATUS.critical_distance_m``, else 10 m (thesis table 11.1). The
+    ``CAS_STATUS.critical_distance_m``, else config/cas/cas.yaml's (thesis table 11.1). The
     value used is reported as ``critical_distance_m``.
 xte_rms_m, xte_max_m
     Cross-track error (eq. 6.1.1, positive to starboard) of the true position
@@ -118,7 +118,13 @@ MODE_NAMES = {0: "disabled", 1: "transit", 2: "reflexive", 3: "depth_limit",
 MODE_DISABLED, MODE_TRANSIT = 0, 1
 CONTACT_NAMES = {0: "none", 1: "bottom", 2: "ice", 3: "surface"}
 VERTICAL_ALTITUDE = 0
-DEFAULT_CRITICAL_DISTANCE_M = 10.0  # thesis table 11.1
+
+
+def default_critical_distance_m() -> float:
+    """The CAS's critical distance when neither scenario nor log gives one: cas.yaml's."""
+    from .scenario import Cas
+
+    return Cas.from_cas_yaml().critical_distance_m
 
 DESIGN_KEYS = ("scenario", "completed", "collided", "min_clearance_m", "critical_violation_s",
                "xte_rms_m", "xte_max_m", "altitude_error_rms_m", "path_length_m",
@@ -269,7 +275,7 @@ def compute_metrics(log, scenario=None, wall_time_s: float | None = None,
         if len(cd):
             crit = float(cd[-1])
     if crit is None:
-        crit = DEFAULT_CRITICAL_DISTANCE_M
+        crit = default_critical_distance_m()
     dur_c = hold_durations(c_t, t_end)
     m["critical_violation_s"] = float(np.sum(dur_c[finite & (min_m < crit)])) if len(clr) else 0.0
 

@@ -42,7 +42,7 @@ from matplotlib.colors import LightSource  # noqa: E402
 
 from .grid import Grid, read_asc  # noqa: E402
 from .logs import Log, LogError, read_log  # noqa: E402
-from .metrics import DEFAULT_CRITICAL_DISTANCE_M, MODE_NAMES, nav_errors, nav_nees  # noqa: E402
+from .metrics import MODE_NAMES, default_critical_distance_m, nav_errors, nav_nees  # noqa: E402
 from .scenario import ScenarioError, load_scenario  # noqa: E402
 
 MODE_COLOURS = {0: "#7f7f7f", 1: "#1f77b4", 2: "#d62728", 3: "#9467bd", 4: "#2ca02c",
@@ -76,7 +76,7 @@ class RunData:
         self.gd = log.get("GUIDANCE")
         self.ref = log.get("AUTOPILOT_REF")
         self.bottom = self.ice = None
-        self.crit = DEFAULT_CRITICAL_DISTANCE_M
+        self.crit = default_critical_distance_m()
         self.min_surface = None
         self.waypoints = np.zeros((0, 3))
         if scenario is not None:

@@ -10,6 +10,7 @@ read by ``auvsil.grid``.
 from __future__ import annotations
 
 import copy
+import functools
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -45,14 +46,61 @@ class Waypoint:
     altitude_m: float  # altitude reference of the leg that ends here
 
 
+#: The CAS keys a scenario's ``cas`` block may set (thesis table 11.1) and their ranges: those
+#: of common/config/include/auvsil/config/cas_limits.hpp, which the C++ loader and the CAS use
+#: (test/python/test_cpp_python_parity.py holds the two sides to the same refusals).
+CAS_KEY_RANGES = {
+    "critical_distance_m": (0.0, 50.0),
+    "min_surface_distance_m": (0.0, 200.0),
+    "reflexive_backtrack_m": (0.0, 500.0),
+    "reflexive_climb_m": (0.0, 500.0),
+    "edge_distance_m": (1.0, 50.0),
+}
+
+
+def _cas_yaml_defaults() -> dict:
+    """Table 11.1's values as the CAS starts from them: config/cas/cas.yaml (or
+    $AUVSIL_CONFIG_DIR/cas/cas.yaml), the one place they are written."""
+    import os
+
+    base = os.environ.get("AUVSIL_CONFIG_DIR") or Path(__file__).resolve().parents[2] / "config"
+    return dict(_read_cas_yaml(str(Path(base) / "cas" / "cas.yaml")))
+
+
+@functools.lru_cache(maxsize=8)
+def _read_cas_yaml(name: str) -> tuple:
+    path = Path(name)
+    try:
+        data = yaml.safe_load(path.read_text()) or {}
+    except (OSError, yaml.YAMLError) as e:
+        raise ScenarioError(f"{path}: the CAS defaults cannot be read: {e}") from None
+    data = data.get("cas", data) if isinstance(data, dict) else {}
+    out = {}
+    for k in ("enabled", *CAS_KEY_RANGES):
+        v = data.get(k) if isinstance(data, dict) else None
+        ok = isinstance(v, bool) if k == "enabled" else (
+            isinstance(v, (int, float)) and not isinstance(v, bool))
+        if not ok:
+            raise ScenarioError(f"{path}: {k}: missing or not a "
+                                f"{'boolean' if k == 'enabled' else 'number'}")
+        out[k] = v if k == "enabled" else float(v)
+    return tuple(out.items())
+
+
 @dataclass
-class Cas:  # thesis table 11.1 defaults
-    enabled: bool = True
-    critical_distance_m: float = 10.0
-    min_surface_distance_m: float = 15.0
-    reflexive_backtrack_m: float = 30.0
-    reflexive_climb_m: float = 30.0
-    edge_distance_m: float = 20.0
+class Cas:
+    """Table 11.1's CAS parameters: config/cas/cas.yaml's values, then the scenario's."""
+
+    enabled: bool
+    critical_distance_m: float
+    min_surface_distance_m: float
+    reflexive_backtrack_m: float
+    reflexive_climb_m: float
+    edge_distance_m: float
+
+    @classmethod
+    def from_cas_yaml(cls) -> Cas:
+        return cls(**_cas_yaml_defaults())
 
 
 @dataclass
@@ -69,7 +117,7 @@ class Scenario:
     terrain: Terrain
     start: Start
     waypoints: list[Waypoint]
-    cas: Cas = field(default_factory=Cas)
+    cas: Cas = field(default_factory=Cas.from_cas_yaml)
     current_north_mps: float = 0.0
     current_east_mps: float = 0.0
     max_time_s: float = 600.0
@@ -218,20 +266,23 @@ def parse_scenario(data: dict, file: Path) -> Scenario:
     if not wps and not top.has("reference_steps"):
         raise top.err("waypoints", "a mission needs at least one waypoint")
 
-    cas = Cas()
+    cas = Cas.from_cas_yaml()
     c = top.child("cas", required=False)
     if c is not None:
-        c.only({"enabled", "critical_distance_m", "min_surface_distance_m",
-                "reflexive_backtrack_m", "reflexive_climb_m", "edge_distance_m"})
-        cas = Cas(c.boolean("enabled", True), c.number("critical_distance_m", 0.0, 50.0, 10.0),
-                  c.number("min_surface_distance_m", 0.0, 200.0, 15.0),
-                  c.number("reflexive_backtrack_m", 0.0, 500.0, 30.0),
-                  c.number("reflexive_climb_m", 0.0, 500.0, 30.0),
-                  c.number("edge_distance_m", 1.0, 50.0, 20.0))
+        c.only({"enabled", *CAS_KEY_RANGES})
+        cas = Cas(c.boolean("enabled", True),
+                  **{k: c.number(k, lo, hi, getattr(cas, k))
+                     for k, (lo, hi) in CAS_KEY_RANGES.items()})
     cn = ce = 0.0
     cur = top.child("current", required=False)
     if cur is not None:
-        cur.only({"north_mps", "east_mps", "model", "time_constant_s", "sigma_mps"})
+        for k in ("model", "time_constant_s", "sigma_mps"):
+            if k in cur.d:
+                raise cur.err(k, "the scenario's current is constant (north_mps, east_mps); a "
+                                 "Gauss-Markov current is set by the vehicle's current block, in "
+                                 "a scenario as plant: {current: {time_constant_s: .., "
+                                 "sigma_mps: ..}}")
+        cur.only({"north_mps", "east_mps"})
         cn = cur.number("north_mps", -3.0, 3.0, 0.0)
         ce = cur.number("east_mps", -3.0, 3.0, 0.0)
     steps = []
