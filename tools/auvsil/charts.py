@@ -30,7 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .grid import Grid, write_asc
+from .grid import ASC_MAX_ABS_ELEVATION_M, Grid, write_asc
 
 RESAMPLING = ("bilinear", "cubic", "nearest", "average")
 #: How raster sources are read: suffix -> GDAL driver family (told apart by rasterio).
@@ -512,7 +512,7 @@ def import_chart(src, frame: LocalFrame, out_dir, *, name: str | None = None,
     hole_info = _fill_holes(z, holes, cell, max_fill_m if max_fill_m else 10.0 * cell, src,
                             kind)
     big = np.nanmax(np.abs(z))
-    if big > 12_000.0:
+    if big > ASC_MAX_ABS_ELEVATION_M:  # what the grid readers would refuse
         raise ChartError(f"{src}: values up to {big:g} m are no elevations in metres")
     n0, _n1, e0, _e1 = extent
     grid = Grid(z, cell, n0 + 0.5 * cell, e0 + 0.5 * cell)

@@ -30,9 +30,8 @@ import numpy as np
 
 from .bus import DEFAULT_URL, BusUrlError, accept_url
 from .logs import lcm_type
+from .metrics import MODE_NAMES
 
-MODE_NAMES = {0: "disabled", 1: "transit", 2: "reflexive", 3: "depth_limit",
-              4: "edge_follow", 5: "safe_hold"}
 MODE_COLOURS = {0: "#7f7f7f", 1: "#1f77b4", 2: "#d62728", 3: "#9467bd", 4: "#2ca02c",
                 5: "#ff7f0e", -1: "#000000"}
 
