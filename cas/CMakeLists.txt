@@ -10,7 +10,7 @@ add_library(auvsil_cas_lib STATIC
   src/waypoint_check.cpp
   src/cas.cpp)
 target_include_directories(auvsil_cas_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(auvsil_cas_lib PUBLIC auvsil_math Eigen3::Eigen)
+target_link_libraries(auvsil_cas_lib PUBLIC auvsil_math auvsil_config_limits Eigen3::Eigen)
 
 add_library(auvsil_cas_config STATIC src/params_yaml.cpp)
 target_include_directories(auvsil_cas_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

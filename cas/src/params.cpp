@@ -1,9 +1,11 @@
 #include "auvsil/cas/params.hpp"
 
 #include <cmath>
+#include <numbers>
 #include <sstream>
 
 #include "auvsil/cas/types.hpp"
+#include "auvsil/config/cas_limits.hpp"
 
 namespace auvsil::cas {
 
@@ -22,18 +24,24 @@ void check(const char* key, double v, double lo, double hi) {
 }
 // Same for a value held in radians under a *_deg key: the message is in degrees.
 void check_deg(const char* key, double v_rad, double lo_rad, double hi_rad) {
-  const double k = 180.0 / 3.14159265358979323846;
+  const double k = 180.0 / std::numbers::pi;
   check(key, v_rad * k, lo_rad * k, hi_rad * k);
 }
+// Table 11.1's keys: the ranges the scenario loader checks a scenario's cas block against.
+#define CAS_TABLE_11_1(name)                          \
+  do {                                                \
+    constexpr auto& r = config::cas_key_range(#name); \
+    check(#name, name, r.lo, r.hi);                   \
+  } while (0)
 }  // namespace
 
 void CasParams::validate() const {
-  const double pi = 3.14159265358979323846;
-  check("critical_distance_m", critical_distance_m, 0.0, 100.0);
-  check("min_surface_distance_m", min_surface_distance_m, 0.0, 500.0);
-  check("reflexive_backtrack_m", reflexive_backtrack_m, 0.0, 1000.0);
-  check("reflexive_climb_m", reflexive_climb_m, 0.0, 1000.0);
-  check("edge_distance_m", edge_distance_m, 1.0, 200.0);
+  constexpr double pi = std::numbers::pi;
+  CAS_TABLE_11_1(critical_distance_m);
+  CAS_TABLE_11_1(min_surface_distance_m);
+  CAS_TABLE_11_1(reflexive_backtrack_m);
+  CAS_TABLE_11_1(reflexive_climb_m);
+  CAS_TABLE_11_1(edge_distance_m);
   check_deg("pitch_limit_deg", pitch_limit_rad, 1e-3, pi / 2);
   check_deg("max_pitch_rate_degps", max_pitch_rate_radps, 1e-4, 2.0);
   check_deg("max_yaw_rate_degps", max_yaw_rate_radps, 1e-4, 2.0);
@@ -57,7 +65,7 @@ void CasParams::validate() const {
   check("rejoin_timeout_s", rejoin_timeout_s, 1.0, 1e5);
   check("retrigger_holdoff_s", retrigger_holdoff_s, 0.0, 1e4);
   check("min_climb_room_m", min_climb_room_m, 0.0, 1000.0);
-  check_deg("transit_max_dive_deg", transit_max_dive_rad, 0.0174, 1.5707963267948966);
+  check_deg("transit_max_dive_deg", transit_max_dive_rad, 0.0174, pi / 2);
   check("trigger_margin_m", trigger_margin_m, 0.0, 100.0);
   check("breach_margin_m", breach_margin_m, 0.0, 100.0);
   check("gradient_extrapolation_m", gradient_extrapolation_m, 0.0, 500.0);
@@ -86,7 +94,7 @@ void CasParams::validate() const {
   check("heading_kd_nms_per_rad", heading_kd_nms_per_rad, 0.0, 1e9);
   check("edge_time_constant_ratio", edge_time_constant_ratio, 1.0, 100.0);
   check("edge_turn_lag_s", edge_turn_lag_s, 0.0, 60.0);
-  check_deg("ice_max_roll_deg", ice_max_roll_rad, 0.0, 1.5707963267948966);
+  check_deg("ice_max_roll_deg", ice_max_roll_rad, 0.0, pi / 2);
   check_deg("ice_max_overhang_deg", ice_max_overhang_rad, 0.0, pi / 2);
   check("ice_run_beams", ice_run_beams, 2, 10);
   check("ice_confirm_scans", ice_confirm_scans, 1, 10);
@@ -113,6 +121,7 @@ void CasParams::validate() const {
   check_deg("fls_beam_across_deg", fls_beam_across_rad, 0.0, pi / 2);
   check("unreachable_winding_turns", unreachable_winding_turns, 0.25, 100.0);
 }
+#undef CAS_TABLE_11_1
 
 const char* mode_name(Mode m) {
   switch (m) {

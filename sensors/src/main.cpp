@@ -1,7 +1,10 @@
 // auvsil_sonar: the sonar node, or the one-shot mode (no bus):
 //   auvsil_sonar --scenario FILE --pose n,e,d,roll_deg,pitch_deg,yaw_deg --json [--image out.png]
 //   auvsil_sonar --bottom B.asc [--ice I.asc] --pose ... --json
+// or prints what the readers make of a file (the C++/Python parity tests compare it):
+//   auvsil_sonar --print-grid FILE.asc | --print-scenario FILE.yaml
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <iostream>
@@ -53,6 +56,36 @@ const char* kind_name(ReturnKind k) {
     default:
       return "none";
   }
+}
+
+// --print-grid FILE / --print-scenario FILE: the file as the C++ reader takes it, as JSON.
+int print_main(int argc, char** argv) {
+  if (argc != 3) throw ConfigError(std::string(argv[1]) + " takes one file and no other option");
+  const std::string what = argv[1], path = argv[2];
+  if (what == "--print-scenario") {
+    std::cout << auvsil::config::scenario_json(auvsil::config::load_scenario(path));
+    return 0;
+  }
+  const auvsil::world::AscGrid g = auvsil::world::load_asc(path);
+  const auto num = [](double v) {
+    if (std::isnan(v)) return std::string("null");
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    return std::string(buf);
+  };
+  std::ostringstream o;
+  o << "{\"ncols\": " << g.ncols << ", \"nrows\": " << g.nrows << ", \"cell_m\": " << num(g.cell_m)
+    << ", \"south_m\": " << num(g.south_center_north_m())
+    << ", \"west_m\": " << num(g.west_center_east_m())
+    << ", \"nodata\": " << (g.nodata ? num(*g.nodata) : "null") << ",\n \"z\": [";
+  for (int r = 0; r < g.nrows; ++r) {
+    o << (r ? ",\n  [" : "[");
+    for (int c = 0; c < g.ncols; ++c) o << (c ? ", " : "") << num(g.value(r, c));
+    o << "]";
+  }
+  o << "]}\n";
+  std::cout << o.str();
+  return 0;
 }
 
 int one_shot(int argc, char** argv) {
@@ -156,6 +189,15 @@ int one_shot(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc > 1 &&
+      (!std::strcmp(argv[1], "--print-grid") || !std::strcmp(argv[1], "--print-scenario"))) {
+    try {
+      return print_main(argc, argv);
+    } catch (const std::exception& e) {
+      std::cerr << "auvsil_sonar: " << e.what() << "\n";
+      return 2;
+    }
+  }
   if (one_shot_requested(argc, argv)) {
     try {
       return one_shot(argc, argv);

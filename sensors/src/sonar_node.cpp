@@ -62,7 +62,13 @@ class SonarNode : public runtime::NodeBase {
         {"--bottom FILE", "one-shot mode without a scenario: bottom grid (.asc)"},
         {"--ice FILE", "one-shot mode without a scenario: ice-underside grid (.asc)"},
         {"--sensor-profile NAME",
-         "one-shot mode: sonar noise preset instead of the scenario's (ideal = exact geometry)"}};
+         "one-shot mode: sonar noise preset instead of the scenario's (ideal = exact geometry)"},
+        {"--print-grid FILE",
+         "print the .asc grid as the reader takes it (JSON: header, cell-centre values, null = "
+         "NODATA) and exit; a malformed file: its error, exit 2"},
+        {"--print-scenario FILE",
+         "print the scenario as the loader takes it (JSON: start, waypoints, paths, limits, "
+         "settings) and exit; a malformed file: its error, exit 2"}};
   }
 
   void configure(const std::map<std::string, std::string>& args) override {

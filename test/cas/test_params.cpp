@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "auvsil/cas/params_yaml.hpp"
+#include "auvsil/config/cas_limits.hpp"
 
 namespace auvsil::cas {
 namespace {
@@ -46,7 +47,7 @@ TEST(CasParamsYaml, BadValuesNameFileKeyAndRange) {
     const std::string m = e.what();
     EXPECT_NE(m.find("f.yaml"), std::string::npos);
     EXPECT_NE(m.find("critical_distance_m"), std::string::npos);
-    EXPECT_NE(m.find("[0, 100]"), std::string::npos);
+    EXPECT_NE(m.find("[0, 50]"), std::string::npos);  // config/cas_limits.hpp
   }
   EXPECT_THROW(apply_yaml(YAML::Load("critcal_distance_m: 3"), "f.yaml", p), ParamError);  // typo
   EXPECT_THROW(apply_yaml(YAML::Load("edge_distance_m: abc"), "f.yaml", p), ParamError);
@@ -55,6 +56,23 @@ TEST(CasParamsYaml, BadValuesNameFileKeyAndRange) {
   EXPECT_THROW(apply_yaml(YAML::Load("max_extra_loops: 1.5"), "f.yaml", p), ParamError);
   EXPECT_THROW(apply_yaml(YAML::Load("enabled: maybe"), "f.yaml", p), ParamError);
   EXPECT_THROW(load_params("/nonexistent/cas.yaml", ""), ParamError);
+}
+
+// The scenario loader checks a scenario's cas block against config/cas_limits.hpp; the CAS
+// holds cas.yaml and that block to the same ranges, so a value one accepts the other does.
+TEST(CasParamsYaml, Table11_1RangesAreTheScenarioLoaders) {
+  for (const config::CasKeyRange& k : config::kScenarioCasKeys) {
+    const std::string key(k.name);
+    for (const double v : {k.lo, k.hi}) {
+      CasParams p;
+      EXPECT_NO_THROW(apply_yaml(YAML::Load(key + ": " + std::to_string(v)), "f.yaml", p)) << key;
+    }
+    for (const double v : {k.lo - 0.5, k.hi + 0.5}) {
+      CasParams p;
+      EXPECT_THROW(apply_yaml(YAML::Load(key + ": " + std::to_string(v)), "f.yaml", p), ParamError)
+          << key << " = " << v;
+    }
+  }
 }
 
 }  // namespace

@@ -245,8 +245,7 @@ TEST(Scenario, LoadsAndValidates) {
   auto s = auvsil::config::load_scenario(good);
   EXPECT_EQ(s.name, "t");
   EXPECT_NEAR(s.start.heading_rad, M_PI / 2, 1e-12);
-  EXPECT_DOUBLE_EQ(s.cas.critical_distance_m, 8.0);
-  EXPECT_DOUBLE_EQ(s.cas.edge_distance_m, 20.0);
+  EXPECT_TRUE(s.cas.enabled);
   EXPECT_EQ(s.seed, 7u);
   EXPECT_EQ(s.terrain.bottom_path,
             (std::filesystem::path(dir) / "flat.asc").lexically_normal().string());

@@ -285,6 +285,8 @@ def parse_scenario(data: dict, file: Path) -> Scenario:
         cur.only({"north_mps", "east_mps"})
         cn = cur.number("north_mps", -3.0, 3.0, 0.0)
         ce = cur.number("east_mps", -3.0, 3.0, 0.0)
+    if top.has("nav_sensors") and not isinstance(data["nav_sensors"], dict):
+        raise top.err("nav_sensors", "must be a map (keys of sensors/navigation.yaml)")
     steps = []
     if top.has("reference_steps"):
         if not isinstance(data["reference_steps"], list):

@@ -1,8 +1,12 @@
 #include "auvsil/config/scenario.hpp"
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <numbers>
+#include <sstream>
+
+#include "auvsil/config/cas_limits.hpp"
 
 #include <unistd.h>
 
@@ -103,17 +107,24 @@ Scenario load_scenario(const std::string& path) {
   }
 
   if (auto cas = top.maybe_child("cas")) {
-    cas->only_keys({"enabled", "critical_distance_m", "min_surface_distance_m",
-                    "reflexive_backtrack_m", "reflexive_climb_m", "edge_distance_m"});
+    std::vector<std::string> keys{"enabled"};
+    for (const CasKeyRange& k : kScenarioCasKeys) keys.emplace_back(k.name);
+    cas->only_keys(keys);
     s.cas.enabled = cas->boolean_or("enabled", true);
-    s.cas.critical_distance_m = cas->number_or("critical_distance_m", 10.0, 0.0, 50.0);
-    s.cas.min_surface_distance_m = cas->number_or("min_surface_distance_m", 15.0, 0.0, 200.0);
-    s.cas.reflexive_backtrack_m = cas->number_or("reflexive_backtrack_m", 30.0, 0.0, 500.0);
-    s.cas.reflexive_climb_m = cas->number_or("reflexive_climb_m", 30.0, 0.0, 500.0);
-    s.cas.edge_distance_m = cas->number_or("edge_distance_m", 20.0, 1.0, 50.0);
+    for (const CasKeyRange& k : kScenarioCasKeys) {
+      const std::string key(k.name);
+      if (cas->has(key)) cas->number(key, k.lo, k.hi);  // applied by the CAS over cas.yaml
+    }
   }
   if (auto cur = top.maybe_child("current")) {
-    cur->only_keys({"north_mps", "east_mps", "model", "time_constant_s", "sigma_mps"});
+    for (const char* key : {"model", "time_constant_s", "sigma_mps"}) {
+      if (cur->has(key))
+        throw ConfigError(cur->where(key) +
+                          ": the scenario's current is constant (north_mps, east_mps); a "
+                          "Gauss-Markov current is set by the vehicle's current block, in a "
+                          "scenario as plant: {current: {time_constant_s: .., sigma_mps: ..}}");
+    }
+    cur->only_keys({"north_mps", "east_mps"});
     s.current.north_mps = cur->number_or("north_mps", 0.0, -3.0, 3.0);
     s.current.east_mps = cur->number_or("east_mps", 0.0, -3.0, 3.0);
   }
@@ -139,6 +150,74 @@ Scenario load_scenario(const std::string& path) {
     }
   }
   return s;
+}
+
+namespace {
+std::string json_string(const std::string& v) {
+  std::string out = "\"";
+  for (const unsigned char c : v) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += static_cast<char>(c);
+    } else if (c < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", c);
+      out += buf;
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  return out + "\"";
+}
+
+std::string json_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+}  // namespace
+
+std::string scenario_json(const Scenario& s) {
+  std::ostringstream o;
+  const auto opt = [](const std::optional<std::string>& v) {
+    return v ? json_string(*v) : std::string("null");
+  };
+  o << "{\"file\": " << json_string(s.file) << ", \"name\": " << json_string(s.name)
+    << ",\n \"terrain\": {\"bottom\": "
+    << (s.terrain.bottom_path.empty() ? "null" : json_string(s.terrain.bottom_path))
+    << ", \"ice\": " << opt(s.terrain.ice_path)
+    << ", \"generator\": " << (s.terrain.generator ? "true" : "false") << "},\n \"start\": {"
+    << "\"north_m\": " << json_number(s.start.north_m)
+    << ", \"east_m\": " << json_number(s.start.east_m)
+    << ", \"depth_m\": " << json_number(s.start.depth_m)
+    << ", \"heading_rad\": " << json_number(s.start.heading_rad)
+    << ", \"speed_mps\": " << json_number(s.start.speed_mps) << "},\n \"waypoints\": [";
+  for (size_t i = 0; i < s.waypoints.size(); ++i) {
+    const Waypoint& w = s.waypoints[i];
+    o << (i ? ", " : "") << "[" << json_number(w.north_m) << ", " << json_number(w.east_m) << ", "
+      << json_number(w.altitude_m) << "]";
+  }
+  o << "],\n \"cas_enabled\": " << (s.cas.enabled ? "true" : "false") << ", \"current\": ["
+    << json_number(s.current.north_mps) << ", " << json_number(s.current.east_mps)
+    << "], \"max_time_s\": " << json_number(s.max_time_s) << ", \"seed\": " << s.seed
+    << ",\n \"autopilot\": " << json_string(s.autopilot)
+    << ", \"autopilot_priority\": " << json_string(s.autopilot_priority)
+    << ", \"sensor_profile\": " << json_string(s.sensor_profile)
+    << ", \"navigation\": " << opt(s.navigation) << ",\n \"reference_steps\": [";
+  for (size_t i = 0; i < s.reference_steps.size(); ++i) {
+    const ReferenceStep& r = s.reference_steps[i];
+    o << (i ? ", " : "") << "[" << json_number(r.t_s) << ", " << json_number(r.yaw_rad) << ", "
+      << json_number(r.pitch_rad) << ", " << json_number(r.roll_rad) << "]";
+  }
+  o << "],\n \"blocks\": [";
+  bool first = true;
+  for (const char* b : {"plant", "sonar", "gnc", "nav", "nav_sensors", "faults"}) {
+    if (!s.raw[b].IsDefined() || s.raw[b].IsNull()) continue;  // the blocks given, unread here
+    o << (first ? "" : ", ") << json_string(b);
+    first = false;
+  }
+  o << "]}\n";
+  return o.str();
 }
 
 std::string default_config_dir() {

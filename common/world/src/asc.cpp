@@ -45,7 +45,10 @@ void split(std::string_view line, std::vector<std::string_view>& out) {
 bool parse_number(std::string_view tok, double& out) {
   const char* b = tok.data();
   const char* e = tok.data() + tok.size();
-  if (b != e && *b == '+') ++b;  // from_chars refuses a leading '+'
+  if (b != e && *b == '+') {  // from_chars refuses a leading '+'
+    ++b;
+    if (b != e && *b == '-') return false;  // "+-5" is not a number
+  }
   auto [p, ec] = std::from_chars(b, e, out);
   return ec == std::errc() && p == e && std::isfinite(out);
 }
@@ -143,7 +146,10 @@ AscGrid parse_asc(std::istream& in, const std::string& source, const AscLimits& 
       if (!parse_number(tok[1], dv)) fail(source, lineno, "NODATA_value is not a finite number");
       g.nodata = dv;
     } else {
-      fail(source, lineno, "unknown header key '" + first + "'");
+      fail(source, lineno,
+           "unknown header key '" + first +
+               "' (allowed: ncols, nrows, xllcorner, yllcorner, xllcenter, yllcenter, cellsize, "
+               "NODATA_value)");
     }
   }
   if (!have_ncols) fail(source, lineno, "header lacks ncols");
@@ -189,9 +195,10 @@ AscGrid parse_asc(std::istream& in, const std::string& source, const AscLimits& 
       if (g.nodata && v == *g.nodata) {
         v = std::numeric_limits<double>::quiet_NaN();
       } else if (std::fabs(v) > limits.max_abs_elevation_m) {
-        fail(source, lineno,
-             "value " + std::string(tok[c]) + " is an absurd elevation (|v| > " +
-                 std::to_string(limits.max_abs_elevation_m) + " m)");
+        std::ostringstream m;
+        m << "value " << tok[c] << " is an absurd elevation (|v| > " << limits.max_abs_elevation_m
+          << " m)";
+        fail(source, lineno, m.str());
       }
       g.data.push_back(v);
     }

@@ -33,16 +33,15 @@ struct Waypoint {
   double altitude_m = 0.0;  // altitude reference of the leg that ends here
 };
 
-// CAS parameters (thesis table 11.1 defaults).
-struct CasParams {
+// The scenario's `cas` block as the loader keeps it: whether the CAS runs. The block's
+// table 11.1 keys are checked against config/cas_limits.hpp here and applied by the CAS over
+// config/cas/cas.yaml (cas/params_yaml.hpp), which holds their defaults.
+struct CasBlock {
   bool enabled = true;
-  double critical_distance_m = 10.0;
-  double min_surface_distance_m = 15.0;
-  double reflexive_backtrack_m = 30.0;
-  double reflexive_climb_m = 30.0;
-  double edge_distance_m = 20.0;
 };
 
+// A constant current (NED, horizontal). A Gauss-Markov current is the vehicle file's
+// `current` block (time_constant_s, sigma_mps), or the scenario's `plant: {current: ...}`.
 struct Current {
   double north_mps = 0.0;
   double east_mps = 0.0;
@@ -63,7 +62,7 @@ struct Scenario {
   TerrainSpec terrain;
   StartPose start;
   std::vector<Waypoint> waypoints;
-  CasParams cas;
+  CasBlock cas;
   Current current;
   double max_time_s = 600.0;
   uint64_t seed = 1;
@@ -85,6 +84,10 @@ struct Scenario {
 
 // Loads and validates a scenario file; throws ConfigError naming file and key.
 Scenario load_scenario(const std::string& path);
+
+// The scenario as loaded, as one JSON object (paths absolute, angles in radians, NaN-free):
+// what `auvsil_sonar --print-scenario` prints and the C++/Python parity test compares.
+std::string scenario_json(const Scenario& s);
 
 // The repo's config folder: $AUVSIL_CONFIG_DIR, else <repo>/config found
 // from the executable's location (<repo>/build/<preset>/bin/...), else ./config.
