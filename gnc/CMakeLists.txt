@@ -12,19 +12,6 @@ target_link_libraries(auvsil_gnc_lib PUBLIC auvsil_vehicle_model auvsil_math auv
 add_library(auvsil_gnc_config STATIC src/gnc_config.cpp)
 target_link_libraries(auvsil_gnc_config PUBLIC auvsil_gnc_lib auvsil_config auvsil_vehicle_config)
 
-# In-process closed loop (plant + gnc, no bus) for tests and the figure tool.
-if(TARGET auvsil_plant_lib)
-  add_library(auvsil_gnc_closed_loop STATIC sim/closed_loop.cpp)
-  target_link_libraries(auvsil_gnc_closed_loop PUBLIC auvsil_gnc_config auvsil_plant_lib)
-  if(TARGET auvsil_sonar_lib AND TARGET auvsil_world)
-    add_library(auvsil_gnc_closed_loop_bf STATIC sim/closed_loop_bf.cpp)
-    target_link_libraries(auvsil_gnc_closed_loop_bf PUBLIC auvsil_gnc_closed_loop auvsil_sonar_lib
-                                                           auvsil_world)
-  endif()
-  add_executable(auvsil_gnc_sim sim/gnc_sim_main.cpp)
-  target_link_libraries(auvsil_gnc_sim PRIVATE auvsil_gnc_closed_loop)
-endif()
-
 # The node.
 if(TARGET auvsil_runtime)
   add_library(auvsil_gnc_node STATIC node/gnc_node.cpp)

@@ -7,9 +7,9 @@
 #include "auvsil/config/scenario.hpp"
 #include "auvsil/gnc/autopilot.hpp"
 #include "auvsil/gnc/bottom_follower.hpp"
+#include "auvsil/gnc/design_model.hpp"
 #include "auvsil/gnc/gnc_config.hpp"
 #include "auvsil/gnc/guidance.hpp"
-#include "auvsil/gnc/design_model.hpp"
 
 using namespace auvsil;
 using Clock = std::chrono::steady_clock;

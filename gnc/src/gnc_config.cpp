@@ -33,8 +33,8 @@ OuterLoopDesign outer(const config::Node& n) {
 }  // namespace
 
 GncConfig parse_gnc_config(const config::Node& root) {
-  root.only_keys({"rate_hz", "navigation", "guidance", "autopilot",
-                  "bottom_follower", "depth_controller", "watchdog"});
+  root.only_keys({"rate_hz", "navigation", "guidance", "autopilot", "bottom_follower",
+                  "depth_controller", "watchdog"});
   GncConfig c;
   root.number_or("rate_hz", 50.0, 50.0, 50.0);
 

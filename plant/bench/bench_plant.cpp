@@ -7,8 +7,8 @@
 #include <string>
 
 #include "auvsil/config/scenario.hpp"
-#include "auvsil/vehicle/params_yaml.hpp"
 #include "auvsil/plant/plant.hpp"
+#include "auvsil/vehicle/params_yaml.hpp"
 #ifdef AUVSIL_PLANT_HAS_WORLD
 #include "auvsil/math/rotation.hpp"
 #include "auvsil/plant/clearance.hpp"

@@ -22,9 +22,9 @@
 #include "auvsil/config/scenario.hpp"
 #include "auvsil/plant/clearance.hpp"
 #include "auvsil/plant/faults.hpp"
-#include "auvsil/vehicle/params_yaml.hpp"
 #include "auvsil/plant/plant.hpp"
 #include "auvsil/runtime/node.hpp"
+#include "auvsil/vehicle/params_yaml.hpp"
 #include "auvsil/vehicle_state_t.hpp"
 #include "auvsil/world/scenario_world.hpp"
 
@@ -50,7 +50,6 @@ PlantNodeSettings parse_node_settings(const config::Node& root) {
   }
   return s;
 }
-
 
 class PlantNode : public runtime::NodeBase {
  public:

@@ -8,8 +8,8 @@
 #include "auvsil/dvl_t.hpp"
 #include "auvsil/imu_t.hpp"
 #include "auvsil/sensors/nav_sensors.hpp"
-#include "auvsil/vehicle/nav_sensors_config.hpp"
 #include "auvsil/sensors/sonar_config.hpp"
+#include "auvsil/vehicle/nav_sensors_config.hpp"
 #include "auvsil/vehicle_state_t.hpp"
 #include "auvsil/world/scenario_world.hpp"
 

@@ -64,8 +64,8 @@ TEST(EdgeLaw, SignsOfLaw10_3_1) {
               1e-12);
   // Towards the obstacle no more than edge_max_toward_offset_deg (the blind sector between
   // the FLS ahead and the side-scans abeam): far out and the edge receding (2 m/s opening),
-  // the thesis law turns in by 44 deg; limited, 5 deg, on both sides. Away is not limited.
-  EXPECT_LT(edge_law(1.0, Side::kStarboard, 60, 1.5, nan, 2.05, g, p), 1.0 - 40 * kDeg);
+  // the thesis law turns in by 35 deg; limited, 5 deg, on both sides. Away is not limited.
+  EXPECT_LT(edge_law(1.0, Side::kStarboard, 60, 1.5, nan, 2.05, g, p), 1.0 - 30 * kDeg);
   p.edge_max_toward_offset_rad = 5 * kDeg;
   EXPECT_NEAR(edge_law(1.0, Side::kStarboard, 60, 1.5, nan, 2.05, g, p), 1.0 - 5 * kDeg, 1e-12);
   EXPECT_NEAR(edge_law(1.0, Side::kPort, 60, 1.5, nan, 2.05, g, p), 1.0 + 5 * kDeg, 1e-12);

@@ -2,25 +2,9 @@ add_executable(test_gnc_units test_gnc_units.cpp)
 target_link_libraries(test_gnc_units PRIVATE auvsil_gnc_lib GTest::gtest_main)
 gtest_discover_tests(test_gnc_units)
 
-if(TARGET auvsil_gnc_closed_loop)
-  add_executable(test_gnc_closed_loop test_gnc_closed_loop.cpp)
-  target_link_libraries(test_gnc_closed_loop PRIVATE auvsil_gnc_closed_loop GTest::gtest_main)
-  target_compile_definitions(test_gnc_closed_loop PRIVATE
-    AUVSIL_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
-  gtest_discover_tests(test_gnc_closed_loop PROPERTIES TIMEOUT 120)
-endif()
-
-if(TARGET auvsil_gnc_closed_loop_bf)
-  add_executable(test_gnc_bottom_follower test_gnc_bottom_follower.cpp)
-  target_link_libraries(test_gnc_bottom_follower PRIVATE auvsil_gnc_closed_loop_bf GTest::gtest_main)
-  target_compile_definitions(test_gnc_bottom_follower PRIVATE
-    AUVSIL_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
-  gtest_discover_tests(test_gnc_bottom_follower PROPERTIES TIMEOUT 120)
-endif()
-
 if(TARGET auvsil_gnc_node AND TARGET auvsil_sonar_lib)
   add_executable(test_gnc_node test_gnc_node.cpp)
-  target_link_libraries(test_gnc_node PRIVATE auvsil_gnc_node auvsil_gnc_closed_loop
+  target_link_libraries(test_gnc_node PRIVATE auvsil_gnc_node auvsil_plant_lib
                                               auvsil_sonar_lib GTest::gtest_main)
   target_compile_definitions(test_gnc_node PRIVATE AUVSIL_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
   gtest_discover_tests(test_gnc_node PROPERTIES TIMEOUT 120)

@@ -14,14 +14,13 @@
 
 #include "auvsil/actuator_cmd_t.hpp"
 #include "auvsil/autopilot_ref_t.hpp"
-#include "auvsil/gnc/closed_loop.hpp"
 #include "auvsil/gnc/gnc_node.hpp"
 #include "auvsil/guidance_t.hpp"
-#include "auvsil/vehicle/params_yaml.hpp"
 #include "auvsil/plant/plant.hpp"
 #include "auvsil/runtime/host.hpp"
 #include "auvsil/sensors/sonar.hpp"
 #include "auvsil/sonar_ranges_t.hpp"
+#include "auvsil/vehicle/params_yaml.hpp"
 #include "auvsil/vehicle_state_t.hpp"
 #include "auvsil/world/world.hpp"
 
@@ -53,14 +52,15 @@ class TestPlant : public runtime::NodeBase {
       c.propeller_rps = cmd_.latest().propeller_cmd_rps;
     }
     if (ctx.tick > 0) plant_.advance(c, ctx.dt_s());
-    const auto n = gnc::nav_from_plant(plant_.state());
+    const plant::PlantState& p = plant_.state();
+    const Eigen::Vector3d e = p.euler();
     vehicle_state_t m{};
-    m.north_m = n.north_m, m.east_m = n.east_m, m.depth_m = n.depth_m;
-    m.roll_rad = n.roll_rad, m.pitch_rad = n.pitch_rad, m.yaw_rad = n.yaw_rad;
-    m.u_mps = n.u_mps, m.v_mps = n.v_mps, m.w_mps = n.w_mps;
-    m.p_radps = n.p_radps, m.q_radps = n.q_radps, m.r_radps = n.r_radps;
-    for (int i = 0; i < 4; ++i) m.fin_rad[i] = n.fin_rad[i];
-    m.propeller_rps = n.propeller_rps;
+    m.north_m = p.pos_ned_m.x(), m.east_m = p.pos_ned_m.y(), m.depth_m = p.pos_ned_m.z();
+    m.roll_rad = e.x(), m.pitch_rad = e.y(), m.yaw_rad = e.z();
+    m.u_mps = p.nu(0), m.v_mps = p.nu(1), m.w_mps = p.nu(2);
+    m.p_radps = p.nu(3), m.q_radps = p.nu(4), m.r_radps = p.nu(5);
+    for (int i = 0; i < 4; ++i) m.fin_rad[i] = p.fin_rad[i];
+    m.propeller_rps = p.propeller_rps;
     out_.publish(m);
   }
 

@@ -12,9 +12,9 @@
 
 #include "auvsil/math/rotation.hpp"
 #include "auvsil/plant/faults.hpp"
+#include "auvsil/plant/plant.hpp"
 #include "auvsil/vehicle/model.hpp"
 #include "auvsil/vehicle/params_yaml.hpp"
-#include "auvsil/plant/plant.hpp"
 
 using namespace auvsil::plant;
 using namespace auvsil::vehicle;

@@ -202,8 +202,8 @@ def python_view(path) -> dict:
         "sensor_profile": s.sensor_profile, "navigation": s.navigation,
         "reference_steps": [[r["t_s"], r["yaw_rad"], r["pitch_rad"], r["roll_rad"]]
                             for r in s.reference_steps],
-        "blocks": [b for b in ("plant", "sonar", "gnc", "nav", "nav_sensors", "faults")
-                   if s.raw.get(b) is not None],
+        "blocks": [b for b in ("plant", "design_model", "sonar", "gnc", "nav", "nav_sensors",
+                               "faults") if s.raw.get(b) is not None],
     }
 
 

@@ -1,6 +1,7 @@
 """tools/auvsil/autopilot_figures.py: metrics on known step responses, CSV round trip, plots."""
 
 import csv
+import json
 import math
 from pathlib import Path
 
@@ -70,22 +71,15 @@ def test_bad_csv_is_a_clear_error(tmp_path, capsys):
     assert "missing column" in capsys.readouterr().err
 
 
-def _sim():
-    try:
-        return af.find_sim()
-    except af.FigureError:
-        return None
-
-
-@pytest.mark.skipif(_sim() is None, reason="auvsil_gnc_sim not built")
-def test_the_real_autopilot_table(tmp_path):
-    out = tmp_path / "figs"
-    assert af.main(["--sim", str(_sim()), "--config-dir", str(REPO / "config"),
-                    "--out", str(out)]) == 0
-    import json
-
-    rows = {m["name"]: m for m in json.loads((out / "autopilot_table.json").read_text())}
-    assert rows["lq_rudder"]["peak_roll_rad"] >= 10 * rows["lq_torque_alloc_roll"]["peak_roll_rad"]
-    assert rows["feedback_linearization"]["steady_roll_rad"] < 0.001
-    for m in rows.values():
-        assert m["steady_pitch_error_rad"] <= 0.035
+def test_the_tool_runs_every_case_through_the_host(tmp_path):
+    out = tmp_path / "figures"
+    assert af.main(["--out", str(out)]) == 0
+    rows = json.loads((out / "autopilot_table.json").read_text())
+    assert [r["name"] for r in rows] == list(af.CASES)
+    by = {r["name"]: r for r in rows}
+    # Table 5.x's ordering: allocation with roll priority rolls a tenth of rudder control.
+    assert by["lq_rudder"]["peak_roll_rad"] >= 10 * by["lq_torque_alloc_roll"]["peak_roll_rad"]
+    assert by["feedback_linearization"]["steady_roll_rad"] < 0.001
+    for name in af.CASES:
+        assert by[name]["steady_pitch_error_rad"] <= 0.035
+        assert (out / f"autopilot_{name}.png").stat().st_size > 10_000

@@ -154,14 +154,15 @@ def rugged_profile(path: Path, base_depth_m: float = 150.0) -> Path:
     h += 85.0 * ramp(north, 600, 640) - 45.0 * ramp(north, 760, 820)
     h += 12.0 * np.sin(north / 23.0) * ramp(north, 850, 900) * (1.0 - ramp(north, 940, 990))
     h += 55.0 * ramp(north, 1000, 1030) - 65.0 * ramp(north, 1120, 1180)
-    z = np.repeat((-base_depth_m + h)[:, None], 21, axis=1)
-    write_asc(path, Grid(z, cell, -100.0, -52.5, path))
+    z = np.repeat((-base_depth_m + h)[::-1, None], 21, axis=1)  # row 0 northernmost
+    write_asc(path, Grid(z, cell, north[0], -50.0, path))
     return path
 
 
-def bottom_follow(name: str, terrain: Path, start_depth_m: float, end_n: float, use_fls: bool):
+def bottom_follow(name: str, terrain: Path, start_depth_m: float, start_n: float,
+                  end_n: float, use_fls: bool):
     path = scenario(name, terrain={"bottom": str(terrain)},
-                    start={"north_m": 0.0, "east_m": 0.0, "depth_m": start_depth_m,
+                    start={"north_m": start_n, "east_m": 0.0, "depth_m": start_depth_m,
                            "heading_deg": 0.0, "speed_mps": 2.05},
                     waypoints=[{"north_m": end_n, "east_m": 0.0, "altitude_m": 20.0}],
                     gnc={"bottom_follower": {"use_fls": use_fls}}, max_time_s=900)
@@ -171,7 +172,7 @@ def bottom_follow(name: str, terrain: Path, start_depth_m: float, end_n: float, 
 
 def test_bottom_follower_settles_to_and_holds_the_altitude_over_a_flat_bottom():
     # Starts 30 m up: must settle to 20 m.
-    m, log = bottom_follow("bf_flat", FLAT, 100.0, 900.0, True)
+    m, log = bottom_follow("bf_flat", FLAT, 100.0, -250.0, 650.0, True)
     assert m["completed"], m["stop_reason"]
     g = log["GUIDANCE"]
     late = g.utime * 1e-6 > 200.0
@@ -184,7 +185,7 @@ def test_fls_aided_bottom_follower_keeps_a_higher_least_clearance():
     least = {}
     for fls in (False, True):
         m, log = bottom_follow(f"bf_rugged_{'fls' if fls else 'altimeters'}", terrain, 130.0,
-                               1400.0, fls)
+                               0.0, 1400.0, fls)
         assert m["completed"], m["stop_reason"]  # went through
         least[fls] = float(np.min(log["CLEARANCE_TRUTH"].bottom_m))
     # The FLS centre beam warns of the cliff early: at least 5 m more at the closest point.
@@ -205,6 +206,7 @@ def test_controllers_are_designed_on_the_design_model_not_the_plant():
     assert mismatch.steady_pitch_error_rad <= 0.035
     # The same change made to the design model instead: the plant is nominal again, and the
     # controllers, designed for a more sluggish vehicle, drive it harder: a faster rise.
+    # (The yaw rise is set by the saturated fins; the pitch response shows the new gains.)
     believed = step("lq_torque_alloc", "roll", design_model=truth)
     assert believed.yaw_rise_s < mismatch.yaw_rise_s
-    assert believed.yaw_rise_s != pytest.approx(nominal.yaw_rise_s, abs=1e-6)
+    assert believed.pitch_rise_s != pytest.approx(nominal.pitch_rise_s, abs=1e-6)

@@ -1,6 +1,7 @@
 """The layers of docs/design.md ("Layers"), held by the build itself.
 
-Low to high: common/ and lcmtypes/ (depend on nothing of ours), vehicle/ (the vehicle
+Low to high: lcmtypes/ (the message types), common/ (depends on nothing of ours but the
+message types), vehicle/ (the vehicle
 description shared by the components), the components plant/, sensors/, gnc/ and cas/ (each
 depends on the layers below and on no other component), apps/ (programs that assemble
 components). A lower layer that links or includes a higher one, or a component that reaches
@@ -31,14 +32,16 @@ HEADER_OWNER = {
 
 
 def layer_of(part: str) -> int:
-    if part in ("common", "lcmtypes"):
+    if part == "lcmtypes":
         return 0
-    if part == "vehicle":
+    if part == "common":
         return 1
-    if part in COMPONENTS:
+    if part == "vehicle":
         return 2
-    if part == "apps":
+    if part in COMPONENTS:
         return 3
+    if part == "apps":
+        return 4
     raise AssertionError(f"{part}: not in the layer table of docs/design.md")
 
 
@@ -65,7 +68,8 @@ def test_the_layer_rule_refuses_what_it_should():
     assert may_use("gnc", "vehicle") and may_use("plant", "common") and may_use("apps", "cas")
     assert not may_use("gnc", "plant") and not may_use("cas", "gnc")
     assert not may_use("common", "vehicle") and not may_use("vehicle", "plant")
-    assert not may_use("sensors", "apps")
+    assert not may_use("sensors", "apps") and not may_use("lcmtypes", "common")
+    assert may_use("common", "lcmtypes")
 
 
 def _codemodel(build: Path) -> list[dict]:

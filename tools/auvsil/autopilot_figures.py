@@ -2,11 +2,11 @@
 
 ``python -m auvsil.autopilot_figures [--csv-dir DIR | --log LOG ...] [--out DIR]``
 
-Without ``--csv-dir`` or ``--log`` it runs ``auvsil_gnc_sim`` (the in-process
-closed loop of the plant and gnc libraries, built into ``build/<preset>/bin``),
-which writes one CSV per autopilot. ``--log`` takes LCM logs of real runs of
-``config/scenarios/autopilot_step.yaml`` (STATE_EST and GUIDANCE; the references
-come from GUIDANCE, which carries the reference steps).
+Without ``--csv-dir`` or ``--log`` it runs ``config/scenarios/autopilot_step.yaml`` once per
+autopilot and priority through the in-process host (``tools/sil.sh run --host --no-cas``: the
+real plant, sonar and gnc nodes in lockstep) and reads the logs. ``--log`` takes LCM logs of
+such runs (STATE_EST and GUIDANCE; the references come from GUIDANCE, which carries the
+reference steps); ``--csv-dir`` CSV files of the same columns from elsewhere.
 
 Writes ``DIR/autopilot_table.md`` and ``.json`` (peak roll, steady roll, steady
 pitch and yaw errors, 90 % rise and 5 % settling times of pitch and yaw) and
@@ -179,23 +179,39 @@ def read_log_run(path: Path) -> Run:
                pitch_ref, yaw_ref, fins)
 
 
-def find_sim() -> Path:
-    preset = os.environ.get("AUVSIL_PRESET", "release")
-    for p in (REPO_ROOT / "build" / preset / "bin" / "auvsil_gnc_sim",
-              *sorted((REPO_ROOT / "build").glob("*/bin/auvsil_gnc_sim"))):
-        if p.is_file() and os.access(p, os.X_OK):
-            return p
-    raise FigureError("auvsil_gnc_sim not found under build/*/bin (build the gnc target first)")
+# Autopilot and priority of each case (the scenario's `autopilot` and `autopilot_priority`).
+CASES = {
+    "lq_rudder": ("lq_rudder", "roll"),
+    "lq_torque_alloc_roll": ("lq_torque_alloc", "roll"),
+    "lq_torque_alloc_pitch_yaw": ("lq_torque_alloc", "pitch_yaw"),
+    "lq_integral_roll": ("lq_integral_roll", "roll"),
+    "feedback_linearization": ("feedback_linearization", "roll"),
+}
 
 
-def run_sim(sim: Path, out: Path, config_dir: Path | None) -> list[Path]:
-    cmd = [str(sim), "--out", str(out)]
-    if config_dir:
-        cmd += ["--config-dir", str(config_dir)]
-    res = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
-    if res.returncode != 0:
-        raise FigureError(f"{sim} failed: {res.stderr.strip()}")
-    return sorted(out.glob("autopilot_*.csv"))
+def run_cases(out: Path, config_dir: Path | None) -> list[Run]:
+    """Each case of CASES through the host; returns the runs, named by case."""
+    import yaml
+
+    src = REPO_ROOT / "config" / "scenarios" / "autopilot_step.yaml"
+    doc = yaml.safe_load(src.read_text())
+    doc["terrain"] = {k: str((src.parent / v).resolve()) for k, v in doc["terrain"].items()}
+    env = {**os.environ, **({"AUVSIL_CONFIG_DIR": str(config_dir)} if config_dir else {})}
+    runs = []
+    for name, (kind, priority) in CASES.items():
+        scenario = out / f"autopilot_step_{name}.yaml"
+        scenario.write_text(yaml.safe_dump({**doc, "autopilot": kind,
+                                            "autopilot_priority": priority}, sort_keys=False))
+        folder = out / f"run_{name}"
+        cmd = [str(REPO_ROOT / "tools" / "sil.sh"), "run", str(scenario), "--host", "--no-cas",
+               "--no-plots", "--out", str(folder)]
+        res = subprocess.run(cmd, capture_output=True, text=True, timeout=600, env=env)
+        if res.returncode != 0:
+            raise FigureError(f"{name}: {' '.join(cmd)} failed: {res.stderr.strip()}")
+        run = read_log_run(folder / "run.lcmlog")
+        run.name = name
+        runs.append(run)
+    return runs
 
 
 def table_markdown(ms: list[Metrics]) -> str:
@@ -247,24 +263,23 @@ def plot_run(run: Run, path: Path) -> None:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m auvsil.autopilot_figures", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--csv-dir", type=Path, help="folder of autopilot_*.csv from auvsil_gnc_sim")
+    ap.add_argument("--csv-dir", type=Path, help="folder of autopilot_*.csv to read instead")
     ap.add_argument("--log", type=Path, nargs="+", help="LCM logs of autopilot_step runs")
-    ap.add_argument("--sim", type=Path, help="auvsil_gnc_sim binary (default: build/*/bin)")
-    ap.add_argument("--config-dir", type=Path, help="config folder for auvsil_gnc_sim")
+    ap.add_argument("--config-dir", type=Path, help="config folder for the runs (default: the "
+                    "repo's config; sets AUVSIL_CONFIG_DIR)")
     ap.add_argument("--out", type=Path, default=Path("autopilot_figures"))
     a = ap.parse_args(argv)
     try:
         a.out.mkdir(parents=True, exist_ok=True)
         if a.log:
             runs = [read_log_run(p) for p in a.log]
-        else:
-            if a.csv_dir:
-                files = sorted(a.csv_dir.glob("autopilot_*.csv"))
-                if not files:
-                    raise FigureError(f"{a.csv_dir}: no autopilot_*.csv")
-            else:
-                files = run_sim(a.sim or find_sim(), a.out, a.config_dir)
+        elif a.csv_dir:
+            files = sorted(a.csv_dir.glob("autopilot_*.csv"))
+            if not files:
+                raise FigureError(f"{a.csv_dir}: no autopilot_*.csv")
             runs = [read_csv_run(p) for p in files]
+        else:
+            runs = run_cases(a.out, a.config_dir)
         order = list(CASE_TITLES)
         runs.sort(key=lambda r: order.index(r.name) if r.name in order else len(order))
         ms = [metrics(r) for r in runs]

@@ -18,10 +18,10 @@
 #include "auvsil/cas/params_yaml.hpp"
 #include "auvsil/cas_status_t.hpp"
 #include "auvsil/config/scenario.hpp"
-#include "auvsil/vehicle/params_yaml.hpp"
 #include "auvsil/guidance_t.hpp"
 #include "auvsil/runtime/node.hpp"
 #include "auvsil/sonar_ranges_t.hpp"
+#include "auvsil/vehicle/params_yaml.hpp"
 #include "auvsil/vehicle_state_t.hpp"
 
 namespace {

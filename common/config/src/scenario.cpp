@@ -212,7 +212,7 @@ std::string scenario_json(const Scenario& s) {
   }
   o << "],\n \"blocks\": [";
   bool first = true;
-  for (const char* b : {"plant", "sonar", "gnc", "nav", "nav_sensors", "faults"}) {
+  for (const char* b : {"plant", "design_model", "sonar", "gnc", "nav", "nav_sensors", "faults"}) {
     if (!s.raw[b].IsDefined() || s.raw[b].IsNull()) continue;  // the blocks given, unread here
     o << (first ? "" : ", ") << json_string(b);
     first = false;

@@ -29,7 +29,6 @@ using vehicle::kNavGravityMps2;
 using vehicle::load_nav_sensor_spec;
 using vehicle::NavSensorSpec;
 
-
 // The truth the emulator needs at one tick.
 struct NavTruth {
   int64_t utime_us = 0;

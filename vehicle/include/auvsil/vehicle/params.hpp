@@ -1,7 +1,7 @@
 // Vehicle parameters of the 6-DOF model (thesis chapter 3). The plant integrates them as the
 // truth (config/vehicle/hugin1000.yaml); gnc designs its controllers on its own copy, the
-// design model (config/gnc/design_model.yaml), whose values may differ. Hydrodynamic derivatives carry SNAME names
-// and SNAME signs (a damping derivative is negative: Y_uv < 0 means a force
+// design model (config/gnc/design_model.yaml), whose values may differ. Hydrodynamic derivatives
+// carry SNAME names and SNAME signs (a damping derivative is negative: Y_uv < 0 means a force
 // opposing sway). Every value's source is written next to it in the YAML file.
 #pragma once
 
@@ -9,7 +9,6 @@
 #include <string>
 
 #include <Eigen/Core>
-
 
 namespace auvsil::vehicle {
 
