@@ -6,7 +6,7 @@
   participants speaking the same protocol over udpm (SIM_CLOCK on the bus,
   SIM_JOIN/SIM_ACK on the control bus, port + 1).
 
-Goals (issue 2): udpm >= 10,000 ticks/s and >= 2x the Python reference;
+Goals: udpm >= 10,000 ticks/s and >= 2x the Python reference;
 memq >= 200,000 ticks/s. Usage: .venv/bin/python tools/bench_lockstep.py [--ticks N]
 """
 

@@ -81,7 +81,7 @@ void CollisionAvoidance::start_edge(const VehicleState& s, const GuidanceInput& 
   const Side side = choose_side(averaged_sides(m), p_.edge_side_equal_tolerance_m);
   reflexive_.cancel();
   edge_.start(side, g, t_s, p_, speed(s));
-  unreachable_.start(g, s);
+  unreachable_.start(g);
   ++edge_count_;
   enter(Mode::kEdgeFollow, t_s, why);
 }
@@ -407,7 +407,7 @@ CasOutput CollisionAvoidance::step(int64_t now_us, const VehicleState& state_in,
       ref.depth_ref_m = min_depth;
       ref.priority = Priority::kRoll;
       finish(yaw, false);
-      if (g.waypoint_index != unreachable_.waypoint_index()) unreachable_.start(g, s);  // new leg
+      if (g.waypoint_index != unreachable_.waypoint_index()) unreachable_.start(g);  // new leg
       if (unreachable_.update(g, s, edge_.finished(), p_.unreachable_winding_turns) &&
           skipped_waypoint_ != g.waypoint_index) {
         skipped_waypoint_ = g.waypoint_index;

@@ -9,17 +9,16 @@
 
 namespace auvsil::cas {
 
-void UnreachableWaypointCheck::start(const GuidanceInput& g, const VehicleState& s) {
+void UnreachableWaypointCheck::start(const GuidanceInput& g) {
   index_ = g.waypoint_index;
   winding_rad_ = 0.0;
   have_bearing_ = false;
   reason_.clear();
-  (void)s;
 }
 
 bool UnreachableWaypointCheck::update(const GuidanceInput& g, const VehicleState& s, bool on_line,
                                       double winding_turns) {
-  if (g.waypoint_index != index_) start(g, s);
+  if (g.waypoint_index != index_) start(g);
   if (index_ < 0 || g.mission_complete) return false;
   const double dn = g.leg_end_north_m - s.north_m, de = g.leg_end_east_m - s.east_m;
   if (std::hypot(dn, de) > 1.0) {

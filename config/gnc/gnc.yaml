@@ -42,6 +42,7 @@ guidance:                 # LOS, thesis ch. 6
   integral_active_m: 10.0 # integrate only while |cross-track| < this
   switch_past_leg_end: true
   speed_mps: 2.05         # surge speed reference when no CAS sets one
+  fallback_altitude_m: 20.0  # altitude reference with no leg (no waypoints, or before the first)
 
 autopilot:                # thesis ch. 5
   type: lq_torque_alloc   # lq_rudder | lq_torque_alloc | lq_integral_roll | feedback_linearization

@@ -1,4 +1,4 @@
-# A 5 km lawn-mower survey on the aided inertial navigation (docs/navigation.md, issue 13):
+# A 5 km lawn-mower survey on the aided inertial navigation (docs/navigation.md):
 # five 1 km legs north-south, 100 m apart, 20 m above the flat floor 150 m deep (the grid's
 # edge extended), bottom lock all the way. The acceptance: horizontal drift at most 0.2 %
 # of the distance travelled (test/python/test_navigation.py, marked long; the CI runs

@@ -1,8 +1,8 @@
 # HUGIN-1000-class vehicle: a public stand-in for the confidential FFI/Kongsberg model
 # of thesis chapter 3. Structure: thesis eqs. 3.2.1-3.2.22 (see plant/README.md).
 # Sources, as named after each value:
-#   [T2.1]   thesis table 2.1 public HUGIN 1000 figures (via vehicle-model.md)
-#   [REMUS]  REMUS 100 coefficient (Prestero 2001, vehicle-model.md) scaled to L = 4.5 m by
+#   [T2.1]   thesis table 2.1 public HUGIN 1000 figures
+#   [REMUS]  REMUS 100 coefficient (Prestero 2001) scaled to L = 4.5 m by
 #            lambda^(3+k), lambda = 4.5/1.33 = 3.383, k = the power of metres in the unit
 #   [FIT]    fitted (tools/auvsil/fit_vehicle.py) to the thesis section 3.3 targets, held by
 #            test/plant/test_thesis_model_tests.cpp:

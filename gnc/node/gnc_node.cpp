@@ -33,6 +33,7 @@
 #include "auvsil/gnc/gnc_node.hpp"
 #include "auvsil/gnc/guidance.hpp"
 #include "auvsil/gnc/navigation.hpp"
+#include "auvsil/gnc/reference.hpp"
 #include "auvsil/guidance_t.hpp"
 #include "auvsil/imu_t.hpp"
 #include "auvsil/math/rotation.hpp"
@@ -149,6 +150,23 @@ AltimeterReading reading_from_msg(const sonar_ranges_t& m, const NavState& est,
     r.fls_elevation_rad = m.fls_beam_angle_rad[c];
   }
   return r;
+}
+
+// AUTOPILOT_REF as a plain command (the node checked it usable).
+CasCommand cas_command(const autopilot_ref_t& r) {
+  CasCommand c;
+  c.roll_rad = r.roll_ref_rad;
+  c.yaw_rad = r.yaw_ref_rad;
+  c.pitch_rad = r.pitch_ref_rad;
+  c.speed_mps = r.speed_ref_mps;
+  c.priority =
+      r.priority == autopilot_ref_t::PRIORITY_PITCH_YAW ? Priority::kPitchYaw : Priority::kRoll;
+  c.vertical_mode = r.vertical_mode == autopilot_ref_t::VERTICAL_PITCH   ? VerticalMode::kPitch
+                    : r.vertical_mode == autopilot_ref_t::VERTICAL_DEPTH ? VerticalMode::kDepth
+                                                                         : VerticalMode::kAltitude;
+  c.depth_ref_m = r.depth_ref_m;
+  c.min_depth_m = r.min_depth_m;
+  return c;
 }
 
 class GncNode : public runtime::NodeBase {
@@ -269,6 +287,9 @@ class GncNode : public runtime::NodeBase {
       throw ConfigError(std::string("gnc: controller design failed: ") + e.what());
     }
     speed_ref_ = scenario_.start.speed_mps > 0.0 ? scenario_.start.speed_mps : cfg_.speed_ref_mps;
+    steps_.clear();
+    for (const auto& s : scenario_.reference_steps)
+      steps_.push_back({s.t_s, s.yaw_rad, s.pitch_rad, s.roll_rad});
     frozen_.emplace(cfg_.nav_frozen_s, 0.3);
     if (args.count("print-gains")) print_gains();
   }
@@ -304,7 +325,7 @@ class GncNode : public runtime::NodeBase {
     }
     // ---- guidance
     LosOutput g = los_->last();
-    const bool steps = !scenario_.reference_steps.empty();
+    const bool steps = !steps_.empty();
     const bool ref_ok = !steps && ref_ && ref_->has() && usable(ref_->latest(), t);
     if (ref_ok && ref_->latest().skip_waypoint_number > 0 &&
         los_->skip(ref_->latest().skip_waypoint_number - 1)) {
@@ -317,42 +338,21 @@ class GncNode : public runtime::NodeBase {
     }
     if (ref_ok) last_cas_min_depth_m_ = std::max(0.0, ref_->latest().min_depth_m);
     if (est) g = los_->update(est->north_m, est->east_m, est->yaw_rad, dt);
-    VerticalRequest own;
-    own.mode = VerticalMode::kAltitude;
-    own.altitude_ref_m = g.waypoint_index >= 0 ? g.altitude_ref_m : 20.0;
-    // Without a usable AUTOPILOT_REF gnc flies its own guidance, but never above the last
-    // depth limit the CAS gave (the ice it saw is still there).
-    own.min_depth_m = last_cas_min_depth_m_;
-    // ---- references
-    AttitudeRef ref;
-    ref.speed_mps = speed_ref_;
-    ref.priority = cfg_.priority;
-    ref.yaw_rad = g.yaw_ref_rad;
-    VerticalRequest vreq = own;
-    if (steps) {
-      // Thesis autopilot test: the references are the scenario's steps (guidance and CAS bypassed).
-      ref.yaw_rad = scenario_.start.heading_rad;
-      ref.pitch_rad = 0.0;
-      ref.roll_rad = 0.0;
-      for (const auto& s : scenario_.reference_steps)
-        if (t >= s.t_s)
-          ref.yaw_rad = s.yaw_rad, ref.pitch_rad = s.pitch_rad, ref.roll_rad = s.roll_rad;
-      vreq.mode = VerticalMode::kPitch;
-      vreq.pitch_ref_rad = ref.pitch_rad;
-    } else if (ref_ok) {
-      const autopilot_ref_t& r = ref_->latest();
-      ref.roll_rad = r.roll_ref_rad;
-      ref.yaw_rad = r.yaw_ref_rad;
-      ref.speed_mps = r.speed_ref_mps;
-      ref.priority =
-          r.priority == autopilot_ref_t::PRIORITY_PITCH_YAW ? Priority::kPitchYaw : Priority::kRoll;
-      vreq.mode = r.vertical_mode == autopilot_ref_t::VERTICAL_PITCH   ? VerticalMode::kPitch
-                  : r.vertical_mode == autopilot_ref_t::VERTICAL_DEPTH ? VerticalMode::kDepth
-                                                                       : VerticalMode::kAltitude;
-      vreq.pitch_ref_rad = r.pitch_ref_rad;
-      vreq.depth_ref_m = r.depth_ref_m;
-      vreq.min_depth_m = std::isfinite(r.min_depth_m) ? std::max(0.0, r.min_depth_m) : 0.0;
-    }
+    // ---- references (steps, else the CAS, else gnc's own guidance)
+    ReferenceInputs in;
+    in.guidance = g;
+    if (ref_ok) in.cas = cas_command(ref_->latest());
+    in.steps = &steps_;
+    in.start_heading_rad = scenario_.start.heading_rad;
+    in.t_s = t;
+    in.speed_ref_mps = speed_ref_;
+    in.priority = cfg_.priority;
+    in.fallback_altitude_m = cfg_.fallback_altitude_m;
+    in.last_cas_min_depth_m = last_cas_min_depth_m_;
+    const References chosen = choose_references(in);
+    AttitudeRef ref = chosen.attitude;
+    const VerticalRequest& own = chosen.own;
+    const VerticalRequest& vreq = chosen.vertical;
     double bf_pitch = 0.0;
     if (est) {
       bf_pitch = vertical_pitch_ref(own, *est, *bf_, *depth_, t, cfg_.autopilot.pitch_limit_rad)
@@ -384,7 +384,7 @@ class GncNode : public runtime::NodeBase {
     }
     cmd_.publish(c);
     // ---- GUIDANCE at 10 Hz
-    if (steps_ % 5 == 0) {
+    if (ticks_ % 5 == 0) {
       guidance_t m{};
       m.waypoint_index = g.mission_complete ? static_cast<int32_t>(scenario_.waypoints.size()) - 1
                                             : g.waypoint_index;
@@ -404,7 +404,7 @@ class GncNode : public runtime::NodeBase {
       m.mission_complete = g.mission_complete ? 1 : 0;
       guid_.publish(m);
     }
-    ++steps_;
+    ++ticks_;
     if (!steps && g.mission_complete && !scenario_.waypoints.empty())
       request_end("mission complete");
   }
@@ -649,7 +649,8 @@ class GncNode : public runtime::NodeBase {
   ActuatorDemand last_cmd_;
   bool have_cmd_ = false;
   bool bad_truth_reported_ = false, bad_ref_reported_ = false;
-  int64_t steps_ = 0;
+  int64_t ticks_ = 0;
+  std::vector<ReferenceStep> steps_;  // the scenario's reference steps (autopilot test)
 };
 
 }  // namespace

@@ -65,7 +65,8 @@ GncConfig parse_gnc_config(const config::Node& root) {
   }
   if (auto g = root.maybe_child("guidance")) {
     g->only_keys({"lookahead_m", "acceptance_radius_m", "integral", "integral_gain",
-                  "integral_limit_m", "integral_active_m", "switch_past_leg_end", "speed_mps"});
+                  "integral_limit_m", "integral_active_m", "switch_past_leg_end", "speed_mps",
+                  "fallback_altitude_m"});
     c.los.lookahead_m = g->number_or("lookahead_m", 15.0, 1.0, 500.0);
     c.los.acceptance_radius_m = g->number_or("acceptance_radius_m", 10.0, 0.5, 500.0);
     c.los.integral = g->boolean_or("integral", false);
@@ -74,6 +75,7 @@ GncConfig parse_gnc_config(const config::Node& root) {
     c.los.integral_active_m = g->number_or("integral_active_m", 10.0, 0.0, 1000.0);
     c.los.switch_past_leg_end = g->boolean_or("switch_past_leg_end", true);
     c.speed_ref_mps = g->number_or("speed_mps", 2.05, 0.0, 3.0);
+    c.fallback_altitude_m = g->number_or("fallback_altitude_m", 20.0, 1.0, 500.0);
   }
   auto& a = c.autopilot;
   if (auto n = root.maybe_child("autopilot")) {

@@ -1,4 +1,5 @@
 #include "auvsil/gnc/guidance.hpp"
+#include <numbers>
 
 #include <algorithm>
 #include <cmath>
@@ -7,6 +8,8 @@
 #include <Eigen/Dense>
 
 #include "auvsil/math/rotation.hpp"
+
+#include "auvsil/math/angles.hpp"
 
 namespace auvsil::gnc {
 
@@ -127,11 +130,10 @@ LosOutput LosGuidance::update(double north_m, double east_m, double vehicle_yaw_
   // target straight astern does not flip the turn direction every update.
   const double nearest = math::unwrap_near(psi_d, yaw_unwrapped_);
   const double keep = math::unwrap_near(psi_d, out_.yaw_ref_rad);
-  constexpr double kHysteresis = 20.0 * 3.14159265358979323846 / 180.0;
-  o.yaw_ref_rad =
-      (have_ref_ && std::abs(keep - yaw_unwrapped_) <= 3.14159265358979323846 + kHysteresis)
-          ? keep
-          : nearest;
+  constexpr double kHysteresis = math::deg_to_rad(20.0);
+  o.yaw_ref_rad = (have_ref_ && std::abs(keep - yaw_unwrapped_) <= std::numbers::pi + kHysteresis)
+                      ? keep
+                      : nearest;
   have_ref_ = true;
   o.mission_complete = false;
   out_ = o;

@@ -125,4 +125,25 @@ Clearance ClearanceModel::query(const Eigen::Vector3d& pos, const Eigen::Matrix3
   return c;
 }
 
+void ClearanceWindow::add(const Clearance& c) {
+  if (n_++ == 0) {
+    acc_ = c;
+    return;
+  }
+  acc_.bottom_m = std::min(acc_.bottom_m, c.bottom_m);
+  acc_.ice_m = std::min(acc_.ice_m, c.ice_m);
+  acc_.surface_m = std::min(acc_.surface_m, c.surface_m);
+  acc_.min_m = std::min(acc_.min_m, c.min_m);
+  acc_.altitude_m = c.altitude_m;
+  acc_.max_distance_m = c.max_distance_m;
+  if (acc_.contact == Contact::kNone) acc_.contact = c.contact;
+}
+
+Clearance ClearanceWindow::take() {
+  const Clearance out = acc_;
+  acc_ = Clearance{};
+  n_ = 0;
+  return out;
+}
+
 }  // namespace auvsil::plant

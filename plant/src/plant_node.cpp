@@ -225,7 +225,9 @@ class PlantNode : public runtime::NodeBase {
     }
     publish_state(ctx);
     const Clearance c = clearance_->query(plant_->state().pos_ned_m, plant_->state().R_nb());
-    if (ctx.tick % 5 == 0 || c.contact != Contact::kNone) publish_clearance(c);
+    clearance_window_.add(c);
+    if (ctx.tick % 5 == 0 || c.contact != Contact::kNone)
+      publish_clearance(clearance_window_.take());
     if (c.contact != Contact::kNone && !ended_) {
       ended_ = true;
       const char* what = c.contact == Contact::kBottom ? "bottom"
@@ -292,6 +294,7 @@ class PlantNode : public runtime::NodeBase {
   PlantNodeSettings settings_;
   std::unique_ptr<Plant> plant_;
   std::unique_ptr<ClearanceModel> clearance_;
+  ClearanceWindow clearance_window_;  // 50 Hz truth, published as 10 Hz window minima
   ActuatorFaults actuator_faults_;
   ActuatorCommand last_valid_;
   double start_rps_ = 0.0;

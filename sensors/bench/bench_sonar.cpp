@@ -1,6 +1,6 @@
 // bench_sonar: exact ray casting vs the thesis's 0.1 m marching (table 4.2) on
 // 10 m and 1 m grids, a full sonar update (all five sonars) and one FLS image.
-// Single thread. Goals (issue 3): >= 10 M rays/s on the 10 m grid and >= 10x the
+// Single thread. Goals: >= 10 M rays/s on the 10 m grid and >= 10x the
 // marcher; full update < 20 us; FLS image < 1 ms.
 #include <time.h>
 

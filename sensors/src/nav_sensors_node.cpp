@@ -30,7 +30,7 @@ class NavSensorsNode : public runtime::NodeBase {
  public:
   NavSensorsNode()
       : NodeBase("navsensors", 50.0,
-                 "Navigation sensor emulator (issue 13, docs/navigation.md): navigation-grade "
+                 "Navigation sensor emulator (docs/navigation.md): navigation-grade "
                  "IMU (100 Hz samples), 4-beam bottom-tracking DVL with bottom lock only within "
                  "its altitude range, pressure depth sensor and gyrocompass-class attitude "
                  "sensor, from the truth state and the scenario's terrain, seeded."),

@@ -1,4 +1,4 @@
-// YAML -> sonar, image and world configuration (DESIGN.md "Config").
+// YAML -> sonar, image and world configuration (docs/design.md "Config").
 #include "auvsil/sensors/sonar_config.hpp"
 
 #include <cmath>

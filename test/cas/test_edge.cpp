@@ -302,7 +302,7 @@ TEST(UnreachableWaypoint, WindingRoundTheWaypointOrRejoiningBeyondIt) {
   g.leg_end_east_m = 0;
   VehicleState s;
   UnreachableWaypointCheck chk;
-  chk.start(g, s);
+  chk.start(g);
   bool declared = false;
   int steps = 0;
   for (double a = 0; a < 2.2 * M_PI && !declared; a += 0.02, ++steps) {  // circling at 60 m
@@ -315,7 +315,7 @@ TEST(UnreachableWaypoint, WindingRoundTheWaypointOrRejoiningBeyondIt) {
   EXPECT_NE(chk.reason().find("waypoint 4 unreachable"), std::string::npos);
   // Passing by on one side never winds a full turn.
   UnreachableWaypointCheck pass;
-  pass.start(g, s);
+  pass.start(g);
   bool any = false;
   for (double n = -300; n < 300; n += 1) {
     s.north_m = n;
@@ -326,14 +326,14 @@ TEST(UnreachableWaypoint, WindingRoundTheWaypointOrRejoiningBeyondIt) {
   EXPECT_FALSE(any);
   // Back on the line beyond the waypoint without reaching it.
   UnreachableWaypointCheck beyond;
-  beyond.start(g, s);
+  beyond.start(g);
   s.north_m = 25;
   s.east_m = 0;
   g.along_track_m = 325;
   EXPECT_TRUE(beyond.update(g, s, true, 1.0));
   g.along_track_m = 250;
   UnreachableWaypointCheck before;
-  before.start(g, s);
+  before.start(g);
   EXPECT_FALSE(before.update(g, s, true, 1.0));
 }
 

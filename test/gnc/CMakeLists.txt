@@ -21,3 +21,7 @@ if(TARGET auvsil_navsensors_lib)
   target_compile_definitions(test_ains PRIVATE AUVSIL_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
   gtest_discover_tests(test_ains PROPERTIES TIMEOUT 120)
 endif()
+
+add_executable(test_gnc_reference test_gnc_reference.cpp)
+target_link_libraries(test_gnc_reference PRIVATE auvsil_gnc_lib GTest::gtest_main)
+gtest_discover_tests(test_gnc_reference)

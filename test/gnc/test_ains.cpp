@@ -1,4 +1,4 @@
-// Aided inertial navigation (issue 13): the strapdown integration against the IMU emulator,
+// Aided inertial navigation: the strapdown integration against the IMU emulator,
 // filter consistency (NEES, Monte Carlo), covariance growth without DVL and its bound with
 // it, and the reactions to bad input.
 #include <gtest/gtest.h>

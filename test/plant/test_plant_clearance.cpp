@@ -1,7 +1,8 @@
-// Truth clearance against analytic cases (issue 4): flat bottom, a steep wall, an ice
+// Truth clearance against analytic cases: flat bottom, a steep wall, an ice
 // sheet; contact detection. Tolerance 5 cm.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -144,4 +145,37 @@ TEST(PlantClearance, AxisSearchWithinOneCentimetreOfDenseSampling) {
     near_cases += dense < 10.0;
   }
   EXPECT_GT(near_cases, 50);  // the cases that need the search, not just its ends and middle
+}
+
+TEST(ClearanceWindow, CarriesEachComponentsLeastValueTheLatestAltitudeAndTheFirstContact) {
+  ClearanceWindow w;
+  EXPECT_TRUE(w.empty());
+  const auto c = [](double bottom, double ice, double surface, double alt, Contact k) {
+    Clearance x;
+    x.bottom_m = bottom, x.ice_m = ice, x.surface_m = surface, x.altitude_m = alt;
+    x.min_m = std::min({bottom, ice, surface});
+    x.max_distance_m = 200.0, x.contact = k;
+    return x;
+  };
+  // The least bottom distance falls between two 10 Hz samples (the 3rd of 5 ticks).
+  w.add(c(12.0, 50.0, 30.0, 12.5, Contact::kNone));
+  w.add(c(10.0, 48.0, 31.0, 10.4, Contact::kNone));
+  w.add(c(9.2, 47.0, 32.0, 9.6, Contact::kNone));
+  w.add(c(9.8, 46.0, 33.0, 10.1, Contact::kNone));
+  w.add(c(11.0, 45.0, 34.0, 11.5, Contact::kNone));
+  const Clearance s = w.take();
+  EXPECT_DOUBLE_EQ(s.bottom_m, 9.2);
+  EXPECT_DOUBLE_EQ(s.ice_m, 45.0);
+  EXPECT_DOUBLE_EQ(s.surface_m, 30.0);
+  EXPECT_DOUBLE_EQ(s.min_m, 9.2);
+  EXPECT_DOUBLE_EQ(s.altitude_m, 11.5);  // the latest, not a minimum
+  EXPECT_EQ(s.contact, Contact::kNone);
+  EXPECT_TRUE(w.empty());
+  // A new window starts from scratch; a contact inside it is kept.
+  w.add(c(20.0, 50.0, 30.0, 20.0, Contact::kNone));
+  w.add(c(0.0, 50.0, 30.0, 0.3, Contact::kBottom));
+  w.add(c(1.0, 50.0, 30.0, 1.0, Contact::kNone));
+  const Clearance t = w.take();
+  EXPECT_DOUBLE_EQ(t.bottom_m, 0.0);
+  EXPECT_EQ(t.contact, Contact::kBottom);
 }

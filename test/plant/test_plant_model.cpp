@@ -1,4 +1,4 @@
-// Properties of the 6-DOF model (issue 4): M symmetric positive definite, C(nu)
+// Properties of the 6-DOF model: M symmetric positive definite, C(nu)
 // skew-symmetric, energy conservation without damping/restoring/inputs, unit quaternion,
 // the current carrying a vehicle, g(eta) and J(eta) against the thesis's Euler forms,
 // actuator limits.

@@ -1,5 +1,5 @@
 // The four model tests of thesis section 3.3 with the public vehicle file, asserting the
-// target-versus-model table of issue 4.
+// target-versus-model table of thesis 3.3.
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-"""Aided inertial navigation in the closed loop (issue 13, docs/navigation.md): the
+"""Aided inertial navigation in the closed loop (docs/navigation.md): the
 lawn-mower route on the IMU, DVL, depth and attitude sensors alone, scored against the
 truth: horizontal drift within 0.2 % of the distance travelled with bottom lock; with the
 DVL lost for 5 minutes the error grows, stays bounded within the filter's 3 sigma, and the

@@ -55,7 +55,8 @@ def png_bytes(k):
     return buf.getvalue()
 
 
-def craft_run(path, cas=True, images=True, duration_s=60.0, wall_s=30.0):
+def craft_run(path, cas=True, images=True, duration_s=60.0, wall_s=30.0,
+              stop_reason="mission complete"):
     """A 60 s run north along one leg (0,0)->(300,0) at 2 m/s, depth 50 m.
 
     CAS: reflexive 20-30 s, edge follow 40-45 s; mission complete from 55 s.
@@ -118,7 +119,7 @@ def craft_run(path, cas=True, images=True, duration_s=60.0, wall_s=30.0):
             im.max_range_m = 50.0
             put("FLS_IMAGE", im, ut)
     stop = T("sim_clock_t")()
-    stop.command, stop.reason, stop.tick = 1, "mission complete", ticks
+    stop.command, stop.reason, stop.tick = 1, stop_reason, ticks
     put("SIM_CLOCK", stop, (ticks - 1) * 20000)
     return logs.write_log(path, ev)
 
@@ -189,6 +190,17 @@ def test_scenario_critical_distance_and_name(tmp_path, run_log):
     m = metrics.compute_metrics(run_log, scenario=sc)
     assert m["scenario"] == "legs"
     assert m["critical_violation_s"] == pytest.approx(60.0 - 0.02)  # always below 30 m
+
+
+def test_a_run_the_plant_ended_on_contact_counts_as_collided(tmp_path):
+    # A 10 s run has no contact in its clearance messages (the crafted contact is at 50 s);
+    # the stop reason alone says the plant ended it on contact.
+    clean = metrics.compute_metrics(craft_run(tmp_path / "a.lcmlog", images=False,
+                                              duration_s=10.0, stop_reason="timeout"))
+    assert clean["collided"] is False
+    hit = metrics.compute_metrics(craft_run(tmp_path / "b.lcmlog", images=False, duration_s=10.0,
+                                            stop_reason="plant: collided with bottom"))
+    assert hit["collided"] is True and hit["stop_reason"] == "plant: collided with bottom"
 
 
 def test_truncated_log_still_scores(tmp_path):

@@ -1,4 +1,4 @@
-// Navigation sensor emulator (issue 13): error statistics against the datasheet figures,
+// Navigation sensor emulator: error statistics against the datasheet figures,
 // DVL bottom lock and dropouts, faults, config validation.
 #include <gtest/gtest.h>
 

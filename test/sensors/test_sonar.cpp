@@ -1,4 +1,4 @@
-// Sonar geometry and the accuracy tests of thesis 4.4, tighter (issue 3).
+// Sonar geometry and the accuracy tests of thesis 4.4, tighter.
 #include <gtest/gtest.h>
 
 #include <cmath>

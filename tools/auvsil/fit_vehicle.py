@@ -24,7 +24,7 @@ NAMES = ["Y_uv=Z_uw", "N_ur", "M_uq", "Y_du2", "Z_du2", "K_up", "z_g", "X_uabsu"
          "propeller rate_limit_rps2", "crossflow factor"]
 # The file's values (the result of the last fit).
 X0 = [-608.0, -1320.0, -1839.0, 59.3, 106.0, -1455.0, 0.0146, -86.6, 1302.0, 0.0548, 0.0269]
-# REMUS 100 quadratic drag scaled by lambda^(3+k) (vehicle-model.md); the factor multiplies it.
+# REMUS 100 quadratic drag scaled by lambda^(3+k) (Prestero 2001); the factor multiplies it.
 CROSSFLOW = {"Y_vabsv": -1500.0, "Z_wabsw": -1500.0, "Y_rabsr": 82.8, "Z_qabsq": -82.8,
              "K_pabsp": -57.6, "M_wabsw": 123.0, "N_vabsv": -123.0, "M_qabsq": -83300.0,
              "N_rabsr": -41650.0}

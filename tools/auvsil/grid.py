@@ -1,4 +1,4 @@
-"""ESRI ASCII grids (``.asc``, DESIGN.md "Terrain"): the one reader, writer and ``Grid`` of
+"""ESRI ASCII grids (``.asc``, docs/design.md "Terrain"): the one reader, writer and ``Grid`` of
 the Python tools.
 
 Elevation positive up; ``xllcorner`` = east, ``yllcorner`` = north (or ``xllcenter`` /

@@ -26,7 +26,7 @@ strings and variable-length arrays are walked with per-message offset arrays.
 Every message's 8-byte fingerprint is checked; messages of the wrong type or
 inconsistent length are dropped and counted in ``Channel.n_bad``.
 
-The channel to type table is DESIGN.md's plus the lockstep protocol channels
+The channel to type table is docs/design.md's plus the lockstep protocol channels
 (SIM_CLOCK, SIM_JOIN, SIM_ACK). A channel not in the table is decoded by the
 fingerprint of its first message when that matches a known type.
 """

@@ -1,4 +1,4 @@
-"""Run metrics (DESIGN.md ``metrics.json``) computed from a run's LCM log.
+"""Run metrics (docs/design.md ``metrics.json``) computed from a run's LCM log.
 
 ``compute_metrics(log, scenario=None, wall_time_s=None) -> dict`` returns the keys
 below (JSON-safe: a value that cannot be computed is ``None``). Times are
@@ -9,7 +9,7 @@ never past the end of the run. "Mode at t" is the ``CAS_STATUS.mode`` of the
 latest status with ``utime <= t``; the same hold is used for the latest
 ``GUIDANCE`` and ``AUTOPILOT_REF`` at t.
 
-Keys of DESIGN.md:
+Keys of docs/design.md:
 
 scenario
     The scenario's ``name`` (``--scenario FILE``), else the run folder's name
@@ -384,6 +384,10 @@ def compute_metrics(log, scenario=None, wall_time_s: float | None = None,
     m["stop_reason"] = stop_reason(log)
     if m["stop_reason"] == "mission complete":
         m["completed"] = True
+    # The plant ends the run on contact ("collided with ..."): a contact the 10 Hz clearance
+    # messages might not show (a log cut short) still counts.
+    if "collided with" in (m["stop_reason"] or ""):
+        m["collided"] = True
     m.update(nav_metrics(log))
     m["log_events"] = log.n_events
     m["log_truncated"] = bool(log.truncated)
@@ -399,7 +403,7 @@ def compute_metrics(log, scenario=None, wall_time_s: float | None = None,
 # velocity and attitude): 2.5 % and 97.5 % quantiles.
 NEES_DOF = 9
 NEES_BOUNDS = (2.700389, 19.022768)
-TICK_US = 20000  # the lockstep's base tick (DESIGN.md "Time")
+TICK_US = 20000  # the lockstep's base tick (docs/design.md "Time")
 
 
 def _rotation(roll, pitch, yaw):

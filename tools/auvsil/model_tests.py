@@ -1,6 +1,6 @@
 """The four vehicle-model tests of thesis section 3.3, run with `auvsil_plant --open-loop`.
 
-Prints the target-versus-model table of issue 4 and plots each test like thesis figures
+Prints the target-versus-model table of thesis 3.3 and plots each test like thesis figures
 3.2 to 3.5 (six states against time).
 
     python -m auvsil.model_tests [--binary PATH] [--vehicle FILE] [--out DIR] [--no-plots]
@@ -107,7 +107,7 @@ def deg(x: float) -> float:
 
 
 def evaluate(data: dict[int, dict[str, list[float]]]) -> list[Row]:
-    """The table of issue 4 from the four runs."""
+    """The target-versus-model table (thesis 3.3) from the four runs."""
     rows: list[Row] = []
     d = data[1]
     u = d["u_mps"]

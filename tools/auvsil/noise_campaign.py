@@ -9,7 +9,7 @@ counted strictly (completed, no contact, never inside the critical distance).
 
 Levels (the scenario's ``sensor_profile``, applied to every sonar;
 sensors/src/sonar_config.cpp defines them):
-  fls   range sigma 0.1 m + 0.5 % of range, 5 % dropouts (FLS-class, issue 11's stress level)
+  fls   range sigma 0.1 m + 0.5 % of range, 5 % dropouts (FLS-class stress level)
   mild  range sigma 0.05 m + 0.2 % of range, 1 % dropouts
   realistic  mild, plus echoes lost beyond 80 deg incidence and 0.2 % ghost echoes (the
         typical figures in config/sensors/sonar.yaml)

@@ -24,7 +24,7 @@ import numpy as np
 
 from .logs import Log
 
-#: the participant that publishes each data channel (DESIGN.md "Channels")
+#: the participant that publishes each data channel (docs/design.md "Channels")
 PUBLISHERS = {
     "STATE_TRUTH": "plant",
     "CLEARANCE_TRUTH": "plant",

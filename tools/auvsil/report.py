@@ -2,7 +2,7 @@
 
     python -m auvsil.report LOG [--scenario FILE] [--wall-time-s S] [--out DIR]
 
-prints the metrics of DESIGN.md (see ``auvsil.metrics``) as JSON. With ``--out DIR``
+prints the metrics of docs/design.md (see ``auvsil.metrics``) as JSON. With ``--out DIR``
 it also writes ``DIR/metrics.json``, the plots (``DIR/*.png``) and
 ``DIR/report.html`` (metrics table and plots on one page, relative image paths:
 open the file in a browser, no server) with a link to ``DIR/view3d.html``, the interactive

@@ -1,4 +1,4 @@
-"""Scenario YAML loader (DESIGN.md "Scenario YAML").
+"""Scenario YAML loader (docs/design.md "Scenario YAML").
 
 ``load_scenario(path)`` validates like the C++ loader (common/config/src/scenario.cpp):
 the same keys, defaults and ranges; degrees converted once (``heading_rad``);

@@ -1,7 +1,7 @@
 """Seeded terrain and ice generators for the thesis's scenario families (chapter 11).
 
 Every generator returns a :class:`Grid` of elevations in metres, positive up,
-on cell centres (DESIGN.md "Terrain"); an ice grid holds the elevation of the
+on cell centres (docs/design.md "Terrain"); an ice grid holds the elevation of the
 ice underside (-30 for a 30 m draft) and NaN for open water. ``auvsil.grid.write_asc``
 writes the ESRI ASCII form the C++ parser (``common/world``) reads; the same
 seed gives the same file byte for byte.

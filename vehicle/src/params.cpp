@@ -32,7 +32,7 @@ Matrix6d VehicleParams::added_mass() const {
 
 Matrix64d VehicleParams::fin_lift_matrix() const {
   // eq. 3.2.20; fins at x = -lx (aft). Yaw row: N = x F_y = -Y lx for both vertical fins
-  // (the seed's yaw row gives them opposite signs, which contradicts its sway row).
+  // (the source's yaw row gives them opposite signs, which contradicts its sway row).
   const double Y = Y_du2, Z = Z_du2, lx = fin_lx_m, ly = fin_ly_m, lz = fin_lz_m;
   Matrix64d B = Matrix64d::Zero();
   B.row(1) << Y, Y, 0, 0;

@@ -1,4 +1,4 @@
-// auvsil_clock: the lockstep clock master of a run (DESIGN.md "Time").
+// auvsil_clock: the lockstep clock master of a run (docs/design.md "Time").
 #include <poll.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// Strict ESRI ASCII grid reader and writer (DESIGN.md "Terrain").
+// Strict ESRI ASCII grid reader and writer (docs/design.md "Terrain").
 #include <algorithm>
 #include <cctype>
 #include <charconv>
@@ -71,7 +71,6 @@ AscGrid parse_asc(std::istream& in, const std::string& source, const AscLimits& 
   bool have_ncols = false, have_nrows = false, have_x = false, have_y = false, have_cell = false;
   bool x_center = false, y_center = false;
   // Header: "key value" lines until the first line that starts with a number.
-  std::streampos data_start{};
   bool header_done = false;
   while (!header_done) {
     if (!std::getline(in, line)) {
@@ -168,7 +167,6 @@ AscGrid parse_asc(std::istream& in, const std::string& source, const AscLimits& 
   if (extent > limits.max_abs_coordinate_m) fail(source, lineno, "grid extent is absurdly large");
   // Memory grows with the rows actually read, not with what the header claims.
   g.data.reserve(static_cast<size_t>(std::min<int64_t>(cells, int64_t{1} << 20)));
-  (void)data_start;
   // Data: exactly nrows lines of exactly ncols values; the current line is the first.
   int row = 0;
   bool have_line = true;

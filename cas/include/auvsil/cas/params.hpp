@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "auvsil/math/angles.hpp"
+
 namespace auvsil::cas {
 
 // A bad parameter: the message names the key and the allowed range.
@@ -24,9 +26,9 @@ struct CasParams {
   double edge_distance_m = 20.0;         // d_ref in eq. 10.3.1
 
   // ---- vehicle limits (thesis 3.3.2, 3.3.3) --------------------------------
-  double pitch_limit_rad = 1.0471975511965976;  // |theta| <= 60 deg (3.3.3)
-  double max_pitch_rate_radps = 0.096;          // steady pitch rate at full fins (3.3.3)
-  double max_yaw_rate_radps = 0.095;            // steady yaw rate at full rudder (3.3.2)
+  double pitch_limit_rad = math::deg_to_rad(60.0);  // |theta| <= 60 deg (3.3.3)
+  double max_pitch_rate_radps = 0.096;              // steady pitch rate at full fins (3.3.3)
+  double max_yaw_rate_radps = 0.095;                // steady yaw rate at full rudder (3.3.2)
   // Time from the worst case (full nose-down pitch rate) until full nose-up pitch rate is
   // reached: fin rate limit plus pitch-rate build-up. Enlarges the pitch radius (10.2.1).
   double pitch_rate_lag_s = 4.2;
@@ -41,12 +43,12 @@ struct CasParams {
   // distance closed during the echo confirmation and the start of the turn.
   double breach_margin_m = 0.0;
   double max_pitch_tolerance_rad = 0.0523598775598299;  // "at maximum pitch" within 3 deg (10.2.2)
-  double reflexive_pitch_rad = 0.7853981633974483;      // climb pitch of the manoeuvre (45 deg)
+  double reflexive_pitch_rad = math::deg_to_rad(45.0);  // climb pitch of the manoeuvre (45 deg)
   double climb_pitch_gain_radpm = 0.08;                 // pitch per metre of depth error
   double climb_tolerance_m = 2.0;                       // climb counted done within this
   double turn_tolerance_rad = 0.17453292519943295;      // 180 deg turn done within 10 deg
   double turn_rate_radps = 0.0907571;                   // yaw reference ramp rate in turns
-  double max_turn_lead_rad = 0.7853981633974483;        // ramp never leads the vehicle by more
+  double max_turn_lead_rad = math::deg_to_rad(45.0);    // ramp never leads the vehicle by more
   // Step 3 turns the other way round from step 1 when the side-scans find that side roomier
   // by more than this at its start (the thesis turns the same way: 1e9 = off).
   double turn_back_side_margin_m = 1e9;
@@ -60,10 +62,11 @@ struct CasParams {
   int max_extra_loops = 2;                                   // extra 360 deg loops for climb (11.1)
   double rejoin_cross_track_m = 5.0;                         // rejoin done within this |xte|
   double rejoin_heading_tolerance_rad = 0.3490658503988659;  // and this heading error (20 deg)
-  double rejoin_max_dive_rad = 1.0471975511965976;  // hand back when BF dives less (60 deg: off)
-  double rejoin_timeout_s = 120.0;                  // rejoin gives up and hands back
-  double retrigger_holdoff_s = 5.0;                 // no re-trigger within this of a phase start
-  double min_climb_room_m = 3.0;  // less room above the vehicle than this: edge follower instead
+  double rejoin_max_dive_rad =
+      math::deg_to_rad(60.0);        // hand back when BF dives less (60 deg: off)
+  double rejoin_timeout_s = 120.0;   // rejoin gives up and hands back
+  double retrigger_holdoff_s = 5.0;  // no re-trigger within this of a phase start
+  double min_climb_room_m = 3.0;     // less room above the vehicle than this: edge follower instead
   double gradient_min_baseline_m = 2.0;  // FLS point pairs closer than this give no gradient
   // Case 1's bottom gradient: a total-least-squares line through the contiguous echoes up to
   // this far from the lower one (0 = the thesis's pair at the baseline). Range noise of
@@ -92,15 +95,15 @@ struct CasParams {
   // ---- edge follower (10.3) -------------------------------------------------
   double edge_trigger_dwell_s = 1.0;         // obstacle ahead this long at the depth limit
   double edge_side_equal_tolerance_m = 0.5;  // side-scan ranges this close count as equal
-  double edge_max_heading_offset_rad = 1.5707963267948966;  // |psi_des - psi| <= 90 deg
+  double edge_max_heading_offset_rad = math::deg_to_rad(90.0);  // |psi_des - psi| <= 90 deg
   // Towards the obstacle side no more than this (thesis: the same 90 deg). Between the FLS
   // ahead and the side-scan abeam the vehicle is blind; a hard turn towards the obstacle
   // heads into that sector faster than the FLS sweep reveals it.
-  double edge_max_toward_offset_rad = 1.5707963267948966;
+  double edge_max_toward_offset_rad = math::deg_to_rad(90.0);
   double edge_min_duration_s = 20.0;
   double edge_max_turns = 100.0;  // orbit guard: net turns after which EF hands back (100: off)
   double edge_start_heading_rad =
-      1.0471975511965976;  // EF from a reflexive rejoin only within 60 deg of the leg
+      math::deg_to_rad(60.0);  // EF from a reflexive rejoin only within 60 deg of the leg
   double edge_leave_cross_track_m = 5.0;  // must have left the line by this before it can end
   double edge_end_cross_track_m = 2.0;    // back within this of the line (or across it): end
   double edge_derivative_filter_s = 2.0;  // time constant of the d(d)/dt filter
@@ -124,7 +127,7 @@ struct CasParams {
 
   // ---- ice detection (10.4) -------------------------------------------------
   double ice_max_overhang_rad = 1.2217304763960306;  // overhangs under 70 deg are ice
-  double ice_max_roll_rad = 0.017453292519943295;    // scans rolled more are not used (1 deg)
+  double ice_max_roll_rad = math::deg_to_rad(1.0);   // scans rolled more are not used (1 deg)
   int ice_run_beams = 2;                      // consecutive echoes classified together (2: pairs)
   int ice_confirm_scans = 1;                  // consecutive scans that must agree on the ice
   double ice_confirm_tolerance_m = 2.0;       // ... to within this
@@ -153,7 +156,7 @@ struct CasParams {
   // Sonar mount points in the body frame [m] (must match config/sensors/sonar.yaml).
   std::array<double, 3> fls_mount_body_m{2.2, 0.0, 0.1};
   // FLS beam width across the fan (sensors/sonar.yaml fls.beam_across_deg, table 4.1: 15 deg).
-  double fls_beam_across_rad = 15.0 * 3.14159265358979323846 / 180.0;
+  double fls_beam_across_rad = math::deg_to_rad(15.0);
 
   // ---- waypoint inside an obstacle (ch. 13) ---------------------------------
   double unreachable_winding_turns = 1.0;  // edge following round the waypoint this many turns

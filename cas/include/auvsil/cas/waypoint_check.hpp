@@ -17,7 +17,7 @@ namespace auvsil::cas {
 class UnreachableWaypointCheck {
  public:
   // Call when edge following starts.
-  void start(const GuidanceInput& g, const VehicleState& s);
+  void start(const GuidanceInput& g);
   // Call every edge-follow step; returns true once the waypoint is declared unreachable.
   // on_line: the edge follower is back on the waypoint line (its end condition).
   bool update(const GuidanceInput& g, const VehicleState& s, bool on_line, double winding_turns);

@@ -1,4 +1,4 @@
-// Aided inertial navigation (issue 13, docs/navigation.md): a strapdown INS on the IMU's
+// Aided inertial navigation (docs/navigation.md): a strapdown INS on the IMU's
 // samples, corrected by an error-state (indirect) Kalman filter with the DVL's bottom-track
 // velocity, the pressure depth and the attitude sensor's roll, pitch and heading.
 // Flat-Earth NED frame without Earth rate (the plant's frame); gravity kNavGravityMps2.

@@ -15,6 +15,7 @@
 
 #include <array>
 #include <functional>
+#include <numbers>
 #include <string>
 
 #include <Eigen/Core>
@@ -22,6 +23,8 @@
 #include "auvsil/gnc/allocation.hpp"
 #include "auvsil/gnc/linear_model.hpp"
 #include "auvsil/gnc/types.hpp"
+
+#include "auvsil/math/angles.hpp"
 
 namespace auvsil::gnc {
 
@@ -48,9 +51,9 @@ struct AutopilotConfig {
   bool euler_rate_derivative = true;  // D part from Euler rates (true) or body rates
   bool schedule_fins_with_speed = true;  // allocation uses B_l u^2 at the measured u
   double min_schedule_speed_mps = 0.5;
-  double pitch_limit_rad = 60.0 * 3.14159265358979323846 / 180.0;
-  double yaw_error_limit_rad = 3.14159265358979323846;  // |psi - psi_d| used by the LQ
-  double propeller_rps_per_mps = 2.65 / 2.05;  // surge speed -> propeller rate (thesis 3.3)
+  double pitch_limit_rad = math::deg_to_rad(60.0);
+  double yaw_error_limit_rad = std::numbers::pi;  // |psi - psi_d| used by the LQ
+  double propeller_rps_per_mps = 2.65 / 2.05;     // surge speed -> propeller rate (thesis 3.3)
   double propeller_max_rps = 5.0;
 };
 

@@ -23,6 +23,8 @@
 #include "auvsil/gnc/autopilot.hpp"
 #include "auvsil/gnc/types.hpp"
 
+#include "auvsil/math/angles.hpp"
+
 namespace auvsil::gnc {
 
 // Gains of the outer (altitude or depth) loop.
@@ -94,7 +96,7 @@ struct AltimeterReading {
 struct BottomFollowerConfig {
   bool use_forward_altimeter = true;
   bool use_fls = true;
-  double forward_altimeter_depression_rad = 45.0 * 3.14159265358979323846 / 180.0;  // table 4.1
+  double forward_altimeter_depression_rad = math::deg_to_rad(45.0);  // table 4.1
   double derivative_filter_s = 0.5;  // approximate differentiation time constant of h
   // Altitude tracker (not in the thesis, whose altimeter is noise-free): a steady-state
   // alpha-beta filter on h and h' (altitude_tracker_gains) for an altimeter of this range
@@ -105,11 +107,11 @@ struct BottomFollowerConfig {
   double altitude_noise_fraction = 0.0;
   double altitude_accel_sigma_mps2 = 0.5;
   double tracker_gate_sigmas = 6.0;
-  double pitch_limit_rad = 60.0 * 3.14159265358979323846 / 180.0;
+  double pitch_limit_rad = math::deg_to_rad(60.0);
   double blind_timeout_s = 2.0;  // no valid altitude this long: command level flight
   // Steepest dive while the vertical altimeter sees nothing within range (the
   // altitude is then only known to exceed the range).
-  double no_return_dive_rad = 20.0 * 3.14159265358979323846 / 180.0;
+  double no_return_dive_rad = math::deg_to_rad(20.0);
   double min_speed_mps = 0.5;  // u floor in theta_rel = h'/u
   // Sonar mount points in the body x-z plane [m] (x forward, z down); must match the
   // sonar emulator's config. Zero = all at the body origin.

@@ -17,7 +17,7 @@ namespace auvsil::gnc {
 // Where STATE_EST comes from (docs/navigation.md).
 enum class NavigationMode {
   kIdeal,  // the truth, optionally with white noise and a bias (thesis 2.3)
-  kAins,   // aided inertial navigation on the navigation sensors (issue 13)
+  kAins,   // aided inertial navigation on the navigation sensors
 };
 
 // The filter's own settings (its sensor model comes from config/sensors/navigation.yaml).
@@ -36,6 +36,7 @@ struct GncConfig {
   double autopilot_ref_max_age_s = 1.0;  // older AUTOPILOT_REF: gnc's own guidance
   double nav_frozen_s = 2.0;             // estimate frozen this long: neutral fins, safe speed
   double safe_speed_mps = 1.0;
+  double fallback_altitude_m = 20.0;  // altitude reference before the first leg (no waypoint)
   NavigationMode navigation_mode = NavigationMode::kIdeal;
   NavigationConfig navigation;  // ideal navigation's noise and bias
   AinsTuning ains;

@@ -6,6 +6,8 @@
 
 #include <Eigen/Core>
 
+#include "auvsil/math/angles.hpp"
+
 namespace auvsil::gnc {
 
 // What the autopilot design needs from the vehicle model. Damping terms are
@@ -29,8 +31,8 @@ struct VehicleAutopilotParams {
   // Propeller torque Q = Q_nn n|n| - Q_nu |n| u (eq. 3.2.16), for cancellation (eq. 5.5.11).
   double prop_q_nn = 0.0;
   double prop_q_nu = 0.0;
-  double fin_max_rad = 12.5 * 3.14159265358979323846 / 180.0;  // saturation
-  double fin_rate_max_radps = 0.0;                             // rate limit (0 = none)
+  double fin_max_rad = math::deg_to_rad(12.5);  // saturation
+  double fin_rate_max_radps = 0.0;              // rate limit (0 = none)
 
   // Throws std::invalid_argument naming the field when a value is unusable.
   void validate() const;

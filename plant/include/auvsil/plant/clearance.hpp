@@ -1,4 +1,4 @@
-// Truth clearance and collision (issue 4): the least distance from the hull, a capsule
+// Truth clearance and collision: the least distance from the hull, a capsule
 // (length x diameter along body x, centred on the BODY origin), to the bottom and to the
 // ice underside, its least depth below the sea surface, and whether it touches either
 // or breaks the surface. Uses the world model (auvsil/world/world.hpp): the distance to
@@ -25,6 +25,21 @@ struct Clearance {
   double altitude_m = 0.0;  // vertical: bottom depth below the origin minus origin depth
   double max_distance_m = 0.0;
   Contact contact = Contact::kNone;  // bottom, then ice, then surface when several
+};
+
+// The least clearance over a publishing window: the truth is computed every 50 Hz tick and
+// published at 10 Hz, so each message carries the window's minima (per component), the
+// latest altitude, and the first contact, so that no minimum between samples is missed.
+class ClearanceWindow {
+ public:
+  void add(const Clearance& c);
+  bool empty() const { return n_ == 0; }
+  // The window's summary; starts a new window.
+  Clearance take();
+
+ private:
+  Clearance acc_;
+  int n_ = 0;
 };
 
 struct HullGeometry {

@@ -1,4 +1,4 @@
-// Navigation sensor emulator (issue 13, docs/navigation.md): IMU, bottom-tracking DVL,
+// Navigation sensor emulator (docs/navigation.md): IMU, bottom-tracking DVL,
 // pressure depth and attitude/heading sensor, computed from the truth state (and the world,
 // for the DVL's beams), seeded. Pure: no LCM, clock or files (config in nav_sensors_config).
 //

@@ -11,6 +11,8 @@
 
 #include "auvsil/config/yaml.hpp"
 
+#include "auvsil/math/angles.hpp"
+
 namespace auvsil::vehicle {
 
 // Gravity of the flat-Earth NED frame used by the emulator and the navigation [m/s^2]
@@ -31,11 +33,11 @@ struct ImuSpec {
 };
 struct DvlSpec {
   Eigen::Vector3d position_body_m = Eigen::Vector3d::Zero();
-  double beam_angle_rad = 0.5235987755982988;
+  double beam_angle_rad = math::deg_to_rad(30.0);
   double min_altitude_m = 0.7, max_altitude_m = 90.0;
   double noise_sigma_mps = 0.0;
   double scale_error_sigma = 0.0;
-  double max_incidence_rad = 1.0471975511965976;
+  double max_incidence_rad = math::deg_to_rad(60.0);
   double max_rate_radps = 0.349;
   double ping_loss_probability = 0.0;
 };

@@ -1,4 +1,4 @@
-// The scenario file (DESIGN.md "Scenario YAML"): terrain, start, mission, CAS
+// The scenario file (docs/design.md "Scenario YAML"): terrain, start, mission, CAS
 // parameters, current, time limit and seed, plus optional per-process blocks.
 // Loaded once, validated, degrees converted to radians; terrain paths resolved
 // relative to the scenario file.

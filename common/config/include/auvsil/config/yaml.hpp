@@ -1,5 +1,5 @@
 // Checked YAML getters: every bad value stops the program with a message that
-// names the file, the key and the allowed range (DESIGN.md "Config").
+// names the file, the key and the allowed range (docs/design.md "Config").
 #pragma once
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// The lockstep protocol on the bus (DESIGN.md "Time"):
+// The lockstep protocol on the bus (docs/design.md "Time"):
 //   participants -> SIM_JOIN (node_join_t), repeated until tick 0 arrives;
 //   master       -> SIM_CLOCK (sim_clock_t) tick k once every participant due at
 //                   tick k-1 acknowledged it (lockstep) or at wall time t_k/speed;

@@ -2,7 +2,7 @@
 // wires them to LCM, runs the node's step() on simulated time in lockstep with
 // the clock master (or paced by the wall clock) and acknowledges each tick.
 //
-// Determinism rule (DESIGN.md "Time"): at tick k a node sees, on each input,
+// Determinism rule (docs/design.md "Time"): at tick k a node sees, on each input,
 // only messages stamped with earlier ticks (utime < t_k); for a required input
 // it waits until the message from the publisher's latest tick before k has
 // arrived. Outputs are stamped with t_k. The same code runs a node as its own
@@ -237,7 +237,7 @@ class NodeBase {
   // Load configuration. args holds every "--key value" of the command line
   // (keys without the dashes; flags map to "true"), "scenario" when --scenario
   // was given, and always "config_dir". Throw ConfigError on any bad value.
-  virtual void configure(const std::map<std::string, std::string>& args) { (void)args; }
+  virtual void configure(const std::map<std::string, std::string>& /*args*/) {}
   // One period of work at simulated time ctx.utime_us.
   virtual void step(const TickContext& ctx) = 0;
   // The run is over (stop command, or the node asked to end it).

@@ -1,7 +1,7 @@
 // The world model: sea-floor and ice-underside grids (thesis 4.2, "DTM"), with
 // exact ray casting and least-distance queries.
 //
-// Grids are ESRI ASCII (.asc, DESIGN.md "Terrain"): values are elevations in
+// Grids are ESRI ASCII (.asc, docs/design.md "Terrain"): values are elevations in
 // metres, positive up, sampled at cell centres; xllcorner = east, yllcorner =
 // north; the first data row is the northernmost. An ice grid gives the
 // elevation of the ice underside; NODATA there is open water. A bottom grid
