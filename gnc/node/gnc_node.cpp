@@ -100,56 +100,23 @@ void msg_from_nav(const NavState& n, vehicle_state_t& m) {
   m.current_east_mps = 0.0;
 }
 
-// Bottom echoes by geometry (SONAR_RANGES carries no label): the vertical altimeter looks
-// straight down, the forward one 45 deg down (table 4.1); an altimeter echo counts while
-// its line of sight points at least kMinDepression below the horizon. The FLS centre beam
-// counts when it looks down, or when the fan below it traces a bottom profile
-// (fls_beam_sees_bottom): a rising slope ahead counts, ice above does not.
-constexpr double kMinDepressionRad = 5.0 * std::numbers::pi / 180.0;
-constexpr int kFlsCentreBeam = 22;  // of 45
-// FLS fan profile: the beams are 15 deg wide across the fan, so on rugged ground a higher
-// beam may echo off a slope to the side a little nearer than a lower one; only a clear
-// overhang is taken as ice.
-constexpr double kOverhangToleranceM = 5.0;
-
-AltimeterReading reading_from_msg(const sonar_ranges_t& m, const NavState& est,
-                                  double forward_depression_rad) {
-  AltimeterReading r;
-  const auto down = [&](double el) {
-    return line_points_down(el, est.roll_rad, est.pitch_rad, kMinDepressionRad);
-  };
-  r.t_s = 1e-6 * static_cast<double>(m.utime);
-  r.max_range_m = std::isfinite(m.max_range_m) && m.max_range_m > 0 ? m.max_range_m : 50.0;
-  r.vertical_valid = m.vertical_altimeter_status == sonar_ranges_t::STATUS_VALID &&
-                     std::isfinite(m.vertical_altimeter_m) && m.vertical_altimeter_m >= 0.0 &&
-                     down(-0.5 * std::numbers::pi);
-  r.vertical_no_return = m.vertical_altimeter_status == sonar_ranges_t::STATUS_NO_ECHO;
-  r.vertical_m = m.vertical_altimeter_m;
-  r.forward_valid = m.forward_altimeter_status == sonar_ranges_t::STATUS_VALID &&
-                    std::isfinite(m.forward_altimeter_m) && m.forward_altimeter_m > 0.0 &&
-                    (down(-forward_depression_rad) || r.vertical_valid);
-  r.forward_m = m.forward_altimeter_m;
-  if (m.fls_configuration == sonar_ranges_t::FLS_VERTICAL) {
-    // The fan in the vertical plane along the heading (thesis eq. 4.3.3 for each beam).
-    const Eigen::Matrix3d rbn =
-        math::rotation_body_to_ned(est.roll_rad, est.pitch_rad, est.yaw_rad);
-    const Eigen::Vector3d heading(std::cos(est.yaw_rad), std::sin(est.yaw_rad), 0.0);
-    std::array<FanEcho, 45> fan{};
-    for (int i = 0; i < 45; ++i) {
-      const double el = m.fls_beam_angle_rad[i], range = m.fls_m[i];
-      if (m.fls_status[i] != sonar_ranges_t::STATUS_VALID || !std::isfinite(range) ||
-          range <= 0.0 || !std::isfinite(el) || std::fabs(el) >= 1.6)
-        continue;
-      const Eigen::Vector3d p = rbn * Eigen::Vector3d(std::cos(el), 0.0, -std::sin(el)) * range;
-      fan[static_cast<size_t>(i)] = {true, p.dot(heading), -p.z()};
-    }
-    const int c = kFlsCentreBeam;
-    r.fls_valid =
-        fls_beam_sees_bottom(fan, c, kMinDepressionRad, kOverhangToleranceM, r.vertical_valid);
-    r.fls_m = m.fls_m[c];
-    r.fls_elevation_rad = m.fls_beam_angle_rad[c];
+// SONAR_RANGES as a plain sample for the bottom follower's reading (altimeter_reading).
+SonarSample sonar_sample(const sonar_ranges_t& m) {
+  SonarSample x;
+  x.t_s = 1e-6 * static_cast<double>(m.utime);
+  x.max_range_m = m.max_range_m;
+  x.vertical = {m.vertical_altimeter_status == sonar_ranges_t::STATUS_VALID,
+                m.vertical_altimeter_status == sonar_ranges_t::STATUS_NO_ECHO,
+                m.vertical_altimeter_m};
+  x.forward = {m.forward_altimeter_status == sonar_ranges_t::STATUS_VALID,
+               m.forward_altimeter_status == sonar_ranges_t::STATUS_NO_ECHO, m.forward_altimeter_m};
+  x.fls_vertical = m.fls_configuration == sonar_ranges_t::FLS_VERTICAL;
+  for (size_t i = 0; i < x.fls.size(); ++i) {
+    x.fls[i] = {m.fls_status[i] == sonar_ranges_t::STATUS_VALID,
+                m.fls_status[i] == sonar_ranges_t::STATUS_NO_ECHO, m.fls_m[i]};
+    x.fls_elevation_rad[i] = m.fls_beam_angle_rad[i];
   }
-  return r;
+  return x;
 }
 
 // AUTOPILOT_REF as a plain command (the node checked it usable).
@@ -320,8 +287,9 @@ class GncNode : public runtime::NodeBase {
     // ---- sonar -> bottom follower (each new sample once)
     if (est) {
       for (const auto& m : sonar_.fresh())
-        bf_->measure(
-            reading_from_msg(m, *est, cfg_.bottom_follower.forward_altimeter_depression_rad), *est);
+        bf_->measure(altimeter_reading(sonar_sample(m), *est,
+                                       cfg_.bottom_follower.forward_altimeter_depression_rad),
+                     *est);
     }
     // ---- guidance
     LosOutput g = los_->last();

@@ -1,7 +1,10 @@
 #include "auvsil/gnc/bottom_follower.hpp"
 
+#include "auvsil/math/rotation.hpp"
+
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 #include <Eigen/Eigenvalues>
@@ -10,8 +13,8 @@
 
 namespace auvsil::gnc {
 
-bool fls_beam_sees_bottom(const std::array<FanEcho, 45>& fan, int beam, double min_depression_rad,
-                          double tol_m, bool bottom_below) {
+bool fls_beam_sees_bottom(const std::array<FanEcho, kFlsBeams>& fan, int beam,
+                          double min_depression_rad, double tol_m, bool bottom_below) {
   const FanEcho& c = fan[static_cast<size_t>(beam)];
   if (!c.echo) return false;
   const double tan_min = std::tan(min_depression_rad);
@@ -242,6 +245,58 @@ double DepthController::pitch_ref(const NavState& s, double depth_ref_m) const {
   const double th =
       g_.l_h * (s.depth_m - depth_ref_m) - g_.l_theta * s.pitch_rad - g_.l_q * s.q_radps;
   return std::clamp(th, -limit_, limit_);
+}
+
+namespace {
+// Bottom echoes by geometry (the sonar carries no label): the vertical altimeter looks
+// straight down, the forward one 45 deg down (table 4.1); an altimeter echo counts while
+// its line of sight points at least kMinDepression below the horizon. The FLS centre beam
+// counts when it looks down, or when the fan below it traces a bottom profile
+// (fls_beam_sees_bottom): a rising slope ahead counts, ice above does not.
+constexpr double kMinDepressionRad = 5.0 * std::numbers::pi / 180.0;
+constexpr int kFlsCentreBeam = kFlsBeams / 2;  // the middle beam of the odd-sized fan
+// FLS fan profile: the beams are 15 deg wide across the fan, so on rugged ground a higher
+// beam may echo off a slope to the side a little nearer than a lower one; only a clear
+// overhang is taken as ice.
+constexpr double kOverhangToleranceM = 5.0;
+}  // namespace
+
+AltimeterReading altimeter_reading(const SonarSample& m, const NavState& est,
+                                   double forward_depression_rad) {
+  AltimeterReading r;
+  const auto down = [&](double el) {
+    return line_points_down(el, est.roll_rad, est.pitch_rad, kMinDepressionRad);
+  };
+  r.t_s = m.t_s;
+  r.max_range_m = std::isfinite(m.max_range_m) && m.max_range_m > 0 ? m.max_range_m : 50.0;
+  r.vertical_valid = m.vertical.echo && std::isfinite(m.vertical.range_m) &&
+                     m.vertical.range_m >= 0.0 && down(-0.5 * std::numbers::pi);
+  r.vertical_no_return = m.vertical.no_echo;
+  r.vertical_m = m.vertical.range_m;
+  r.forward_valid = m.forward.echo && std::isfinite(m.forward.range_m) && m.forward.range_m > 0.0 &&
+                    (down(-forward_depression_rad) || r.vertical_valid);
+  r.forward_m = m.forward.range_m;
+  if (m.fls_vertical) {
+    // The fan in the vertical plane along the heading (thesis eq. 4.3.3 for each beam).
+    const Eigen::Matrix3d rbn =
+        math::rotation_body_to_ned(est.roll_rad, est.pitch_rad, est.yaw_rad);
+    const Eigen::Vector3d heading(std::cos(est.yaw_rad), std::sin(est.yaw_rad), 0.0);
+    std::array<FanEcho, kFlsBeams> fan{};
+    for (int i = 0; i < kFlsBeams; ++i) {
+      const double el = m.fls_elevation_rad[i], range = m.fls[i].range_m;
+      if (!m.fls[i].echo || !std::isfinite(range) || range <= 0.0 || !std::isfinite(el) ||
+          std::fabs(el) >= 1.6)
+        continue;
+      const Eigen::Vector3d p = rbn * Eigen::Vector3d(std::cos(el), 0.0, -std::sin(el)) * range;
+      fan[static_cast<size_t>(i)] = {true, p.dot(heading), -p.z()};
+    }
+    const int c = kFlsCentreBeam;
+    r.fls_valid =
+        fls_beam_sees_bottom(fan, c, kMinDepressionRad, kOverhangToleranceM, r.vertical_valid);
+    r.fls_m = m.fls[c].range_m;
+    r.fls_elevation_rad = m.fls_elevation_rad[c];
+  }
+  return r;
 }
 
 }  // namespace auvsil::gnc

@@ -25,3 +25,7 @@ endif()
 add_executable(test_gnc_reference test_gnc_reference.cpp)
 target_link_libraries(test_gnc_reference PRIVATE auvsil_gnc_lib GTest::gtest_main)
 gtest_discover_tests(test_gnc_reference)
+
+add_executable(test_gnc_altimeter test_gnc_altimeter.cpp)
+target_link_libraries(test_gnc_altimeter PRIVATE auvsil_gnc_lib GTest::gtest_main)
+gtest_discover_tests(test_gnc_altimeter)

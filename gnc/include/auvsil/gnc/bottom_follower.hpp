@@ -61,6 +61,9 @@ OuterLoopGains design_outer_loop(const PitchLoop& pl, double u0_mps, const Outer
 bool line_points_down(double elevation_body_rad, double roll_rad, double pitch_rad,
                       double min_depression_rad);
 
+// Beams of the forward-looking sonar's fan (thesis 4.3: 45 beams).
+inline constexpr int kFlsBeams = 45;
+
 // One FLS beam's echo in the vertical plane along the heading, relative to the sonar.
 struct FanEcho {
   bool echo = false;
@@ -74,8 +77,9 @@ struct FanEcho {
 // bottom_below, the altimeter's echo) and never overhanging (each higher echo at least as
 // far forward as any below it, less overhang_tolerance_m). Ice, a keel or a roof above with
 // nothing below shows as unanchored or as an overhang (10.4).
-bool fls_beam_sees_bottom(const std::array<FanEcho, 45>& fan, int beam, double min_depression_rad,
-                          double overhang_tolerance_m, bool bottom_below);
+bool fls_beam_sees_bottom(const std::array<FanEcho, kFlsBeams>& fan, int beam,
+                          double min_depression_rad, double overhang_tolerance_m,
+                          bool bottom_below);
 
 // What the bottom follower needs from SONAR_RANGES.
 struct AltimeterReading {
@@ -92,6 +96,29 @@ struct AltimeterReading {
   double fls_elevation_rad = 0.0;  // beam elevation in body, positive up
   double max_range_m = 50.0;
 };
+
+// One sonar sample as the bottom follower reads it (SONAR_RANGES, plain): per range an echo,
+// "nothing within max range", or neither (dropout, fault).
+struct SonarRange {
+  bool echo = false;
+  bool no_echo = false;
+  double range_m = 0.0;
+};
+struct SonarSample {
+  double t_s = 0.0;
+  double max_range_m = 50.0;
+  SonarRange vertical, forward;
+  bool fls_vertical = false;                // the fan in the vertical plane along the heading
+  std::array<SonarRange, kFlsBeams> fls{};  // index 0 lowest beam
+  std::array<double, kFlsBeams> fls_elevation_rad{};  // beam elevation in body, up positive
+};
+
+// Bottom echoes by geometry (the sample carries no label of what was hit): the vertical and
+// forward altimeters and the FLS centre beam of a vertical fan, each valid only when it
+// points at the bottom (line_points_down, fls_beam_sees_bottom). forward_depression_rad: the
+// forward altimeter's mounting (table 4.1).
+AltimeterReading altimeter_reading(const SonarSample& sample, const NavState& est,
+                                   double forward_depression_rad);
 
 struct BottomFollowerConfig {
   bool use_forward_altimeter = true;
