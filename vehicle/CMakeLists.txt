@@ -7,5 +7,6 @@ target_include_directories(auvsil_vehicle_model PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(auvsil_vehicle_model PUBLIC auvsil_math Eigen3::Eigen)
 
 # The file loaders (YAML), apart from the pure equations.
-add_library(auvsil_vehicle_config STATIC src/params_yaml.cpp src/nav_sensors_config.cpp)
+add_library(auvsil_vehicle_config STATIC src/params_yaml.cpp src/nav_sensors_config.cpp
+                                         src/sonar_mounts.cpp)
 target_link_libraries(auvsil_vehicle_config PUBLIC auvsil_vehicle_model auvsil_config yaml-cpp)

@@ -142,14 +142,6 @@ const std::vector<Key>& keys() {
       CAS_D(safe_speed_mps),
       CAS_D(nav_lost_abort_s),
       CAS_D(max_valid_range_m),
-      {"fls_mount_body_m",
-       [](const YAML::Node& n, CasParams& p) {
-         if (!n.IsSequence() || n.size() != 3)
-           throw ParamError(
-               "key 'fls_mount_body_m' must be a list of 3 numbers [x, y, z] in metres");
-         for (int i = 0; i < 3; ++i) p.fls_mount_body_m[i] = num(n[i], "fls_mount_body_m");
-       }},
-      CAS_DEG(fls_beam_across_deg, fls_beam_across_rad),
       CAS_D(unreachable_winding_turns),
   };
   return k;

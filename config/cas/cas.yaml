@@ -117,8 +117,7 @@ altimeter_loss_s: 2.0       # both altimeters invalid this long: hold depth, FLS
 safe_speed_mps: 1.0         # surge speed while any fail-safe reaction holds
 nav_lost_abort_s: 20.0      # navigation lost this long: the CAS ends the mission (never surfaces)
 max_valid_range_m: 1000.0
-fls_mount_body_m: [2.2, 0.0, 0.1]   # FLS mount (body frame); the node takes it from sensors/sonar.yaml when there
-fls_beam_across_deg: 15.0          # FLS beam width across the fan; the node takes it from sensors/sonar.yaml too
+# The FLS mount point and beam width are the sonar's (config/sensors/sonar.yaml).
 
 # ---- waypoint inside an obstacle (ch. 13) ------------------------------------------------
 unreachable_winding_turns: 1.0

@@ -72,11 +72,8 @@ autopilot:                # thesis ch. 5
 bottom_follower:          # thesis ch. 7
   use_forward_altimeter: true
   use_fls: true
-  forward_altimeter_depression_deg: 45.0   # table 4.1
-  # Mount points [x forward, z down] in BODY [m]; keep equal to config/sensors/sonar.yaml.
-  vertical_altimeter_mount_m: [0.5, 0.375]
-  forward_altimeter_mount_m: [1.5, 0.30]
-  fls_mount_m: [2.2, 0.1]
+  # The sonars' mount points and the forward altimeter's depression come from
+  # config/sensors/sonar.yaml (and a scenario's sonar: block), the emulator's own figures.
   derivative_filter_s: 0.5  # h' by approximate differentiation when the tracker is off
   # Altitude tracker: a steady-state alpha-beta filter on h and h' for an altimeter of range
   # noise sigma_m + fraction x h (the FLS-class level, the worst the campaigns use) and an

@@ -204,11 +204,12 @@ class GncNode : public runtime::NodeBase {
     scenario_ = config::load_scenario(it->second);
     const std::string dir =
         args.count("config_dir") ? args.at("config_dir") : config::default_config_dir();
-    YAML::Node gnc_over, design_over;
+    YAML::Node gnc_over, design_over, sonar_over;
     if (auto b = scenario_.block("gnc")) gnc_over = b->yaml();
     if (auto b = scenario_.block("design_model")) design_over = b->yaml();
+    if (auto b = scenario_.block("sonar")) sonar_over = b->yaml();
     // The controllers are designed on gnc's own model of the vehicle, never the plant's.
-    const GncDesign design = load_gnc_design(dir, gnc_over, design_over);
+    const GncDesign design = load_gnc_design(dir, gnc_over, design_over, sonar_over);
     cfg_ = design.cfg;
     const NavigationMode wanted = navigation_mode_for(scenario_, dir);
     if (args.count("navigation") && args.at("navigation") != to_string(mode_))

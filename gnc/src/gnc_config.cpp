@@ -1,5 +1,7 @@
 #include "auvsil/gnc/gnc_config.hpp"
 
+#include "auvsil/vehicle/sonar_mounts.hpp"
+
 #include <cmath>
 #include <numbers>
 
@@ -112,30 +114,18 @@ GncConfig parse_gnc_config(const config::Node& root) {
   auto& b = c.bottom_follower;
   b.pitch_limit_rad = a.pitch_limit_rad;
   if (auto n = root.maybe_child("bottom_follower")) {
-    n->only_keys({"use_forward_altimeter", "use_fls", "forward_altimeter_depression_deg",
-                  "derivative_filter_s", "blind_timeout_s", "no_return_dive_deg", "slowdown",
-                  "keep_pitch_poles", "zeta", "third_pole_factor", "vertical_altimeter_mount_m",
-                  "forward_altimeter_mount_m", "fls_mount_m", "altitude_noise_sigma_m",
-                  "altitude_noise_fraction", "altitude_accel_sigma_mps2", "tracker_gate_sigmas"});
+    n->only_keys({"use_forward_altimeter", "use_fls", "derivative_filter_s", "blind_timeout_s",
+                  "no_return_dive_deg", "slowdown", "keep_pitch_poles", "zeta", "third_pole_factor",
+                  "altitude_noise_sigma_m", "altitude_noise_fraction", "altitude_accel_sigma_mps2",
+                  "tracker_gate_sigmas"});
     b.use_forward_altimeter = n->boolean_or("use_forward_altimeter", true);
     b.use_fls = n->boolean_or("use_fls", true);
-    b.forward_altimeter_depression_rad =
-        n->number_or("forward_altimeter_depression_deg", 45.0, 5.0, 85.0) * kDeg;
     b.derivative_filter_s = n->number_or("derivative_filter_s", 0.5, 0.0, 10.0);
     b.blind_timeout_s = n->number_or("blind_timeout_s", 2.0, 0.1, 60.0);
     b.altitude_noise_sigma_m = n->number_or("altitude_noise_sigma_m", 0.0, 0.0, 10.0);
     b.altitude_noise_fraction = n->number_or("altitude_noise_fraction", 0.0, 0.0, 0.5);
     b.altitude_accel_sigma_mps2 = n->number_or("altitude_accel_sigma_mps2", 0.5, 1e-3, 100.0);
     b.tracker_gate_sigmas = n->number_or("tracker_gate_sigmas", 6.0, 1.0, 100.0);
-    auto mount = [&](const char* key, double& x, double& z) {
-      if (!n->has(key)) return;
-      const auto v = n->numbers(key, 2, -10.0, 10.0);
-      x = v[0];
-      z = v[1];
-    };
-    mount("vertical_altimeter_mount_m", b.vertical_mount_x_m, b.vertical_mount_z_m);
-    mount("forward_altimeter_mount_m", b.forward_mount_x_m, b.forward_mount_z_m);
-    mount("fls_mount_m", b.fls_mount_x_m, b.fls_mount_z_m);
     b.no_return_dive_rad = n->number_or("no_return_dive_deg", 20.0, 0.0, 80.0) * kDeg;
     c.bottom_follower_design.slowdown = n->number_or("slowdown", 8.0, 1.0, 100.0);
     c.bottom_follower_design.keep_pitch_poles = n->boolean_or("keep_pitch_poles", true);
@@ -167,11 +157,21 @@ GncConfig load_gnc_config(const std::string& path, const YAML::Node& overrides) 
 }
 
 GncDesign load_gnc_design(const std::string& config_dir, const YAML::Node& gnc_overrides,
-                          const YAML::Node& design_overrides) {
+                          const YAML::Node& design_overrides, const YAML::Node& sonar_overrides) {
   GncDesign d;
   d.cfg = load_gnc_config(config_dir + "/gnc/gnc.yaml", gnc_overrides);
   d.model = vehicle::load_design_model(vehicle::design_model_path(config_dir), design_overrides);
   d.cfg.u0_mps = d.model.u0_mps;
+  const vehicle::SonarMounts m =
+      vehicle::load_sonar_mounts(config_dir + "/sensors/sonar.yaml", sonar_overrides);
+  auto& b = d.cfg.bottom_follower;
+  b.forward_altimeter_depression_rad = m.forward_altimeter_depression_rad;
+  b.vertical_mount_x_m = m.vertical_altimeter_body_m.x();
+  b.vertical_mount_z_m = m.vertical_altimeter_body_m.z();
+  b.forward_mount_x_m = m.forward_altimeter_body_m.x();
+  b.forward_mount_z_m = m.forward_altimeter_body_m.z();
+  b.fls_mount_x_m = m.fls_body_m.x();
+  b.fls_mount_z_m = m.fls_body_m.z();
   return d;
 }
 

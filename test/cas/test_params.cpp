@@ -52,7 +52,8 @@ TEST(CasParamsYaml, BadValuesNameFileKeyAndRange) {
   EXPECT_THROW(apply_yaml(YAML::Load("critcal_distance_m: 3"), "f.yaml", p), ParamError);  // typo
   EXPECT_THROW(apply_yaml(YAML::Load("edge_distance_m: abc"), "f.yaml", p), ParamError);
   EXPECT_THROW(apply_yaml(YAML::Load("pitch_limit_deg: 95"), "f.yaml", p), ParamError);
-  EXPECT_THROW(apply_yaml(YAML::Load("fls_mount_body_m: [1, 2]"), "f.yaml", p), ParamError);
+  // The FLS geometry is the sonar's (config/sensors/sonar.yaml), not a CAS key.
+  EXPECT_THROW(apply_yaml(YAML::Load("fls_mount_body_m: [1, 2, 3]"), "f.yaml", p), ParamError);
   EXPECT_THROW(apply_yaml(YAML::Load("max_extra_loops: 1.5"), "f.yaml", p), ParamError);
   EXPECT_THROW(apply_yaml(YAML::Load("enabled: maybe"), "f.yaml", p), ParamError);
   EXPECT_THROW(load_params("/nonexistent/cas.yaml", ""), ParamError);

@@ -37,7 +37,7 @@ TEST(GncConfig, RepoFileLoads) {
   EXPECT_EQ(c.autopilot.kind, AutopilotKind::kLqTorqueAlloc);
   EXPECT_EQ(c.priority, Priority::kRoll);
   EXPECT_EQ(c.bottom_follower_design.slowdown, 8.0);
-  EXPECT_NEAR(c.bottom_follower.forward_mount_x_m, 1.5, 1e-12);
+  EXPECT_EQ(c.bottom_follower.forward_mount_x_m, 0.0);  // the mounts: load_gnc_design
 }
 
 TEST(GncConfig, ScenarioOverridesMergeOverTheFile) {
@@ -122,4 +122,38 @@ TEST(GncConfig, NavigationModeIdealByDefaultAinsFromTheScenarioOrGncYaml) {
   } catch (const config::ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("gate_chi2_per_dof"), std::string::npos) << e.what();
   }
+}
+
+TEST(GncDesign, TheDesignModelAndTheSonarMountsAreGncsOwnInputs) {
+  const GncDesign d = load_gnc_design(kConfig);
+  EXPECT_DOUBLE_EQ(d.cfg.u0_mps, 2.0474);  // the design point of config/gnc/design_model.yaml
+  EXPECT_DOUBLE_EQ(d.model.params.N_ur, -1320.0);
+  // The bottom follower's sonar geometry is the emulator's (config/sensors/sonar.yaml).
+  const auto& b = d.cfg.bottom_follower;
+  EXPECT_DOUBLE_EQ(b.vertical_mount_x_m, 0.5);
+  EXPECT_DOUBLE_EQ(b.vertical_mount_z_m, 0.375);
+  EXPECT_DOUBLE_EQ(b.forward_mount_x_m, 1.5);
+  EXPECT_DOUBLE_EQ(b.fls_mount_x_m, 2.2);
+  EXPECT_NEAR(b.forward_altimeter_depression_rad, 45.0 * std::numbers::pi / 180.0, 1e-12);
+  // A scenario's design_model: block changes the design, its sonar: block the mounts.
+  const GncDesign o = load_gnc_design(
+      kConfig, YAML::Node(),
+      YAML::Load("{design_point: {surge_speed_mps: 1.5}, damping: {N_ur: -900}}"),
+      YAML::Load(
+          "{fls: {position_body_m: [3.0, 0.0, 0.2]}, forward_altimeter: {depression_deg: 30}}"));
+  EXPECT_DOUBLE_EQ(o.cfg.u0_mps, 1.5);
+  EXPECT_DOUBLE_EQ(o.model.params.N_ur, -900.0);
+  EXPECT_DOUBLE_EQ(o.cfg.bottom_follower.fls_mount_x_m, 3.0);
+  EXPECT_DOUBLE_EQ(o.cfg.bottom_follower.fls_mount_z_m, 0.2);
+  EXPECT_NEAR(o.cfg.bottom_follower.forward_altimeter_depression_rad, std::numbers::pi / 6, 1e-12);
+  // The plant's own sections are no part of a design model; a design point is required.
+  EXPECT_THROW(load_gnc_design(kConfig, YAML::Node(), YAML::Load("{node: {stale_command_s: 1}}")),
+               config::ConfigError);
+  EXPECT_THROW(
+      load_gnc_design(kConfig, YAML::Node(), YAML::Load("{design_point: {surge_speed_mps: 9}}")),
+      config::ConfigError);
+  // gnc.yaml no longer holds the mounts (one home): the old keys are refused.
+  EXPECT_THROW(load_gnc_config(kConfig + "/gnc/gnc.yaml",
+                               YAML::Load("{bottom_follower: {fls_mount_m: [2.2, 0.1]}}")),
+               config::ConfigError);
 }

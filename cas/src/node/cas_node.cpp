@@ -22,6 +22,7 @@
 #include "auvsil/runtime/node.hpp"
 #include "auvsil/sonar_ranges_t.hpp"
 #include "auvsil/vehicle/params_yaml.hpp"
+#include "auvsil/vehicle/sonar_mounts.hpp"
 #include "auvsil/vehicle_state_t.hpp"
 
 namespace {
@@ -71,13 +72,9 @@ class CasNode : public runtime::NodeBase {
     if (!scenario.empty()) (void)config::load_scenario(scenario);  // validates the whole file
     try {
       cas::CasParams p = cas::load_params(file, scenario);
-      // The FLS mount point comes from the sonar emulator's own config (and the scenario's
-      // sonar block) when they give one, so that the geometry always matches.
-      const std::string sonar_yaml =
-          (std::filesystem::path(file).parent_path().parent_path() / "sensors" / "sonar.yaml")
-              .string();
-      read_fls_mount(sonar_yaml, false, p);
-      if (!scenario.empty()) read_fls_mount(scenario, true, p);
+      // The FLS mount point and beam width are the sonar emulator's own figures
+      // (config/sensors/sonar.yaml and the scenario's sonar block), so the geometry matches.
+      set_fls_mount(file, scenario, p);
       set_yaw_model(file, scenario, p);
       p.validate();
       if (get("disable") == "true") p.enabled = false;
@@ -170,34 +167,18 @@ class CasNode : public runtime::NodeBase {
     p.yaw_damping_nms = lin.damping(2, 2);
   }
 
-  static void read_fls_mount(const std::string& path, bool scenario_block, cas::CasParams& p) {
-    if (!std::filesystem::exists(path)) return;
-    YAML::Node root;
-    try {
-      root = YAML::LoadFile(path);
-    } catch (const YAML::Exception& e) {
-      throw runtime::ConfigError(path + ": cannot read: " + e.what());
+  static void set_fls_mount(const std::string& cas_yaml, const std::string& scenario,
+                            cas::CasParams& p) {
+    const std::string config_dir =
+        std::filesystem::path(cas_yaml).parent_path().parent_path().string();
+    YAML::Node over;
+    if (!scenario.empty()) {
+      if (auto b = config::load_scenario(scenario).block("sonar")) over = b->yaml();
     }
-    YAML::Node n = scenario_block ? root["sonar"] : root;
-    if (!n || !n.IsMap() || !n["fls"] || !n["fls"].IsMap()) return;
-    if (const YAML::Node w = n["fls"]["beam_across_deg"]) {
-      try {
-        p.fls_beam_across_rad = w.as<double>() * std::numbers::pi / 180.0;
-      } catch (const YAML::Exception&) {
-        throw runtime::ConfigError(path + ": key fls.beam_across_deg must be a number");
-      }
-    }
-    if (!n["fls"]["position_body_m"]) return;
-    const YAML::Node pos = n["fls"]["position_body_m"];
-    if (!pos.IsSequence() || pos.size() != 3)
-      throw runtime::ConfigError(path + ": key fls.position_body_m must be [x, y, z] in metres");
-    for (int i = 0; i < 3; ++i) {
-      try {
-        p.fls_mount_body_m[i] = pos[i].as<double>();
-      } catch (const YAML::Exception&) {
-        throw runtime::ConfigError(path + ": key fls.position_body_m must hold numbers");
-      }
-    }
+    const vehicle::SonarMounts m =
+        vehicle::load_sonar_mounts(config_dir + "/sensors/sonar.yaml", over);
+    for (int i = 0; i < 3; ++i) p.fls_mount_body_m[i] = m.fls_body_m[i];
+    p.fls_beam_across_rad = m.fls_beam_across_rad;
   }
   static cas::VehicleState bad_state() {
     cas::VehicleState s;

@@ -56,13 +56,16 @@ GncConfig load_gnc_config(const std::string& path, const YAML::Node& overrides =
 
 // Everything gnc designs its controllers from: <config_dir>/gnc/gnc.yaml with `gnc_overrides`
 // (a scenario's gnc: block) and the design model <config_dir>/gnc/design_model.yaml with
-// `design_overrides` (a scenario's design_model: block); cfg.u0_mps is the design point's.
+// `design_overrides` (a scenario's design_model: block); cfg.u0_mps is the design point's,
+// the bottom follower's sonar mounts those of <config_dir>/sensors/sonar.yaml with
+// `sonar_overrides` (a scenario's sonar: block).
 struct GncDesign {
   GncConfig cfg;
   vehicle::DesignModel model;
 };
 GncDesign load_gnc_design(const std::string& config_dir, const YAML::Node& gnc_overrides = {},
-                          const YAML::Node& design_overrides = {});
+                          const YAML::Node& design_overrides = {},
+                          const YAML::Node& sonar_overrides = {});
 
 // The navigation a scenario runs with: its `navigation` key, else its gnc block's
 // navigation.mode, else <config_dir>/gnc/gnc.yaml's. Throws ConfigError on a bad value.
