@@ -69,6 +69,5 @@ image:                            # FLS_IMAGE fan picture (5 Hz)
   png_compression: 1              # ISA-L deflate level 0-3 (1: fast, zlib-1 size)
   seed: 1
 
-world:                            # how the terrain grids are read
-  interpolation: bilinear         # bilinear (default) | nearest (the thesis's DTM)
-  bottom_outside: extend          # extend (edge values) | constant (then bottom_outside_elevation_m)
+# How the terrain grids are read (interpolation, what lies beyond them) is the scenario's
+# terrain block, the one world the plant, the sonar and the navigation sensors all see.

@@ -137,11 +137,12 @@ int one_shot(int argc, char** argv) {
   if (a.count("scenario")) {
     const auvsil::config::Scenario sc = auvsil::config::load_scenario(a["scenario"]);
     cfg = load_for_scenario(config_dir, sc);
-    world.emplace(auvsil::world::load_scenario_world(sc, cfg.world));
+    world.emplace(auvsil::world::load_scenario_world(sc));
   } else if (a.count("bottom")) {
     cfg = load_sonar_config(config_dir + "/sensors/sonar.yaml");
     world.emplace(auvsil::world::World::load(
-        a["bottom"], a.count("ice") ? std::optional(a["ice"]) : std::nullopt, cfg.world));
+        a["bottom"], a.count("ice") ? std::optional(a["ice"]) : std::nullopt,
+        auvsil::world::WorldOptions{}));
   } else {
     throw ConfigError("one-shot mode needs --scenario FILE (or --bottom FILE [--ice FILE])");
   }

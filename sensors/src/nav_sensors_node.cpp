@@ -62,9 +62,8 @@ class NavSensorsNode : public runtime::NodeBase {
     } catch (const std::invalid_argument& e) {
       throw runtime::ConfigError(std::string("navsensors: ") + e.what());
     }
-    // The DVL's beams meet the same bottom as the sonars (the sonar config's world options).
-    const SonarFileConfig sonar = load_sonar_config(dir + "/sensors/sonar.yaml");
-    world_.emplace(world::load_scenario_world(scenario, sonar.world));
+    // The DVL's beams meet the same bottom as the sonars and the plant (the scenario's terrain).
+    world_.emplace(world::load_scenario_world(scenario));
   }
 
   faults::Owner fault_owner() const override { return faults::Owner::kNavSensors; }

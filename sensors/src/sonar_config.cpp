@@ -1,4 +1,4 @@
-// YAML -> sonar, image and world configuration (docs/design.md "Config").
+// YAML -> sonar and image configuration (docs/design.md "Config").
 #include "auvsil/sensors/sonar_config.hpp"
 
 #include <cmath>
@@ -24,7 +24,7 @@ void single(const config::Node& n, SingleBeamMount& m) {
 
 void apply_sonar_yaml(const config::Node& n, SonarFileConfig& cfg) {
   n.only_keys({"max_range_m", "vertical_altimeter", "forward_altimeter", "side_scan", "fls",
-               "noise", "image", "world"});
+               "noise", "image"});
   SonarConfig& s = cfg.sonar;
   s.max_range_m = n.number_or("max_range_m", s.max_range_m, 1.0, 1000.0);
   if (auto c = n.maybe_child("vertical_altimeter")) single(*c, s.vertical_altimeter);
@@ -111,19 +111,6 @@ void apply_sonar_yaml(const config::Node& n, SonarFileConfig& cfg) {
         static_cast<uint64_t>(im->integer_or("seed", static_cast<int64_t>(c.seed), 0, INT64_MAX));
     if (c.display_max_db <= c.display_min_db)
       throw runtime::ConfigError(im->where("display_max_db") + ": must exceed display_min_db");
-  }
-  if (auto w = n.maybe_child("world")) {
-    w->only_keys({"interpolation", "bottom_outside", "bottom_outside_elevation_m"});
-    const std::string interp = w->choice_or("interpolation", "bilinear", {"bilinear", "nearest"});
-    cfg.world.interpolation =
-        interp == "nearest" ? world::Interpolation::kNearest : world::Interpolation::kBilinear;
-    const std::string out = w->choice_or("bottom_outside", "extend", {"extend", "constant"});
-    if (out == "constant") {
-      cfg.world.bottom_outside = {world::Outside::Mode::kConstant,
-                                  w->number("bottom_outside_elevation_m", -12000.0, 12000.0)};
-    } else {
-      cfg.world.bottom_outside = {world::Outside::Mode::kExtendEdge};
-    }
   }
   for (const SideScanMount* m : {&s.sss_port, &s.sss_starboard})
     if (m->min_from_nadir_rad >= m->max_from_nadir_rad)

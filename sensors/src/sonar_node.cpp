@@ -79,7 +79,7 @@ class SonarNode : public runtime::NodeBase {
     const std::string dir =
         args.count("config_dir") ? args.at("config_dir") : config::default_config_dir();
     cfg_ = load_for_scenario(dir, scenario);
-    world_.emplace(world::load_scenario_world(scenario, cfg_.world));
+    world_.emplace(world::load_scenario_world(scenario));
     model_.emplace(cfg_.sonar);
     if (args.count("no-image")) cfg_.image_enabled = false;
     if (cfg_.image_enabled) imager_.emplace(cfg_.sonar, cfg_.image);

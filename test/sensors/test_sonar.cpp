@@ -422,6 +422,8 @@ TEST(SonarConfigFile, RepoFileMatchesThesisAndRefusesBadValues) {
   refuses("side_scan: {lines: 4}\n", "lines");
   refuses("fls: {configuration: diagonal}\n", "configuration");
   refuses("max_rnge_m: 50\n", "max_rnge_m");
+  // How the grids are read is the scenario's terrain block (one world for every process).
+  refuses("world: {interpolation: nearest}\n", "world");
   refuses("noise: {dropout_probability: .nan}\n", "dropout_probability");
   refuses("noise: {grazing_dropout_deg: 95}\n", "grazing_dropout_deg");
   refuses("noise: {spurious_probability: -0.1}\n", "spurious_probability");

@@ -15,7 +15,6 @@ namespace auvsil::sensors {
 struct SonarFileConfig {
   SonarConfig sonar = SonarConfig::thesis_default();
   FlsImageConfig image;
-  world::WorldOptions world;
   bool image_enabled = true;  // publish FLS_IMAGE
 };
 
