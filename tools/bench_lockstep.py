@@ -7,7 +7,7 @@
   SIM_JOIN/SIM_ACK on the control bus, port + 1).
 
 Goals (issue 2): udpm >= 10,000 ticks/s and >= 2x the Python reference;
-memq >= 200,000 ticks/s. Usage: .venv/bin/python tools/bench_lockstep.py [--ticks N]
+memq >= 200,000 ticks/s. Usage: .venv/bin/python tools/bench_lockstep.py [--ticks N] [--json]
 """
 
 from __future__ import annotations
@@ -132,11 +132,16 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     ap.add_argument("--ticks", type=int, default=20000, help="ticks per udpm run (memq runs 10x)")
     ap.add_argument("--participants", type=int, default=4)
+    ap.add_argument("--json", action="store_true", help="print the three figures as JSON")
     args = ap.parse_args()
     n = args.participants
     py = py_reference(args.ticks // 4, n)
     udpm = cpp_udpm(args.ticks, n)
     memq = cpp_memq(args.ticks * 10, n)
+    if args.json:
+        print(json.dumps({"lockstep_ticks_per_s_udpm": udpm, "lockstep_ticks_per_s_memq": memq,
+                          "python_reference_ticks_per_s": py, "participants": n}))
+        return
     print(f"lockstep ticks/s with {n} participants on this {os.cpu_count()}-core machine")
     print(f"{'run':<40}{'ticks/s':>12}{'vs Python':>11}{'goal':>12}")
     print(f"{'Python reference (udpm, processes)':<40}{py:>12,.0f}{1.0:>10.1f}x{'':>12}")

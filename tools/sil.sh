@@ -3,6 +3,7 @@
 #
 #   tools/sil.sh run SCENARIO [--no-cas] [--speed S] [--realtime] [--faults LOG]
 #                             [--out DIR] [--host] [--max-time-s S] [--no-plots] [--lcm-logger]
+#                             [--no-images]
 #       Starts the logger and every process (clock master, plant, sonar, gnc, cas, and
 #       navsensors when the scenario's navigation is ains: docs/navigation.md) on a fresh
 #       bus (udpm://239.255.76.N:PORT?ttl=0), waits for the end of the mission (or max_time_s), stops everything, and writes DIR/run.lcmlog,
@@ -10,6 +11,8 @@
 #       The logger is auvsil_logger (lcm-logger's format, as a lockstep participant, so
 #       nothing is dropped); --lcm-logger uses the stock lcm-logger instead.
 #       --host runs every node in one process on memq:// (auvsil_host) instead.
+#       --no-images: the sonar renders and publishes no FLS_IMAGE (as the scenario's
+#       sonar: {image: {enabled: false}}); ranges, and so the CAS's results, are the same.
 #       Exit 0 when the run finished (whatever it scored), non-zero when it could not run.
 #   tools/sil.sh demo
 #       Runs the default scenario (config/scenarios/rugged_terrain.yaml) and says where
@@ -26,6 +29,10 @@
 #       the nodes' outputs with LOG's (python -m auvsil.replay compare; docs/replay.md).
 #       The scenario: --scenario, else the run folder's scenario.yaml or metrics.json.
 #       Exit 0 identical, 1 different, 2 bad input, 3 the replay run failed.
+#   tools/sil.sh bench [--json] [--quick] [--record] [--out DIR]
+#       Measures the parts (ray casting, sonar update, FLS image, plant, lockstep) and whole
+#       rugged-terrain missions (processes with and without images, one process), the log's
+#       size, and how the cost grows (python -m auvsil.bench; docs/performance.md).
 set -uo pipefail
 
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -42,8 +49,8 @@ lcm_bin() {
 }
 
 usage() {
-  echo "usage: tools/sil.sh run|demo|replay|spy|replay-into ..."
-  sed -n '3,28p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
+  echo "usage: tools/sil.sh run|demo|replay|spy|replay-into|bench ..."
+  awk 'NR >= 3 && !/^#/ { exit } NR >= 3' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
 }
 die() {
   echo "sil.sh: $*" >&2
@@ -175,7 +182,7 @@ watch_run() {
 
 cmd_run() {
   local scenario="" out="" speed="0" realtime=0 no_cas=0 faults="" host=0 max_time="" plots=1
-  local stock_logger=0
+  local stock_logger=0 no_images=0
   while [[ $# -gt 0 ]]; do
     case "$1" in
       --no-cas) no_cas=1; shift ;;
@@ -187,6 +194,7 @@ cmd_run() {
       --max-time-s) max_time=${2:-}; [[ $max_time =~ ^[0-9]+([.][0-9]+)?$ ]] || die "--max-time-s needs a number"; shift 2 ;;
       --no-plots) plots=0; shift ;;
       --lcm-logger) stock_logger=1; shift ;;
+      --no-images) no_images=1; shift ;;
       -h|--help) usage; exit 0 ;;
       -*) usage >&2; die "run: unknown option '$1'" ;;
       *) [[ -z $scenario ]] || die "run: one scenario only ('$1')"; scenario=$1; shift ;;
@@ -233,6 +241,7 @@ cmd_run() {
     [[ -n $faults ]] && participants+=",faults"
     local host_args=(--scenario "$scenario" --log "$out/run.lcmlog" --max-time-s "$max_time" --summary "$out/clock.json")
     [[ $no_cas -eq 1 ]] && host_args+=(--no-cas)
+    [[ $no_images -eq 1 ]] && host_args+=(--no-image)
     [[ -n $faults ]] && host_args+=(--faults "$faults")
     "$BIN/auvsil_host" "${host_args[@]}" >"$out/logs/host.log" 2>&1 &
     CLOCK_PID=$!
@@ -268,6 +277,7 @@ cmd_run() {
     for n in "${nodes[@]}"; do
       local args=(--url "$url" --scenario "$scenario")
       [[ $n == gnc && $no_cas -eq 1 ]] && args+=(--no-cas)
+      [[ $n == sonar && $no_images -eq 1 ]] && args+=(--no-image)
       "$BIN/auvsil_$n" "${args[@]}" >"$out/logs/$n.log" 2>&1 &
       PIDS+=($!)
       NAMES+=("$n")
@@ -491,6 +501,7 @@ cmd_replay_into() {
 
 case "${1:-}" in
   run) shift; cmd_run "$@"; exit $? ;;
+  bench) shift; ensure_built; PYTHONPATH="$ROOT/tools${PYTHONPATH:+:$PYTHONPATH}" exec "$PY" -m auvsil.bench --bin "$BIN" "$@" ;;
   demo) shift; cmd_demo "$@" ;;
   replay) shift; cmd_replay "$@" ;;
   spy) shift; cmd_spy "$@" ;;

@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
       {"scenario", "FILE", "scenario YAML (required)"},
       {"no-cas", "", "run without the collision avoidance system (gnc feeds its own guidance)"},
       {"log", "FILE", "write every message to this LCM log"},
+      {"no-image", "", "do not render or publish FLS_IMAGE (the CAS reads ranges, not pictures)"},
       {"faults", "LOG", "replay this fault log into the run (python -m auvsil.faults)"},
       {"max-time-s", "S", "simulated time limit (default: the scenario's max_time_s)"},
       {"speed", "S", "pace simulated/wall time; 0 = as fast as possible (default 0)"},
@@ -39,7 +40,7 @@ int main(int argc, char** argv) {
       {"help", "", "print this help and exit"},
   };
   const std::string usage = runtime::usage_text(
-      "auvsil_host", "--scenario FILE [--no-cas] [--log FILE] [options]",
+      "auvsil_host", "--scenario FILE [--no-cas] [--no-image] [--log FILE] [options]",
       "Runs plant, sonar, gnc and cas (and navsensors when the scenario's navigation is ains) "
       "in one process on memq:// in lockstep, as fast as the "
       "machine allows, and prints a one-line JSON summary. Exit 0 when the run ended "
@@ -77,6 +78,7 @@ int main(int argc, char** argv) {
       auto a = node_args;
       if (n->name() == "gnc" && no_cas) a["no-cas"] = "true";
       if (n->name() == "faults") a["log"] = args.at("faults");
+      if (n->name() == "sonar" && runtime::arg_flag(args, "no-image")) a["no-image"] = "true";
       n->configure(a);
     }
   } catch (const std::exception& e) {

@@ -1,12 +1,17 @@
 // bench_sonar: exact ray casting vs the thesis's 0.1 m marching (table 4.2) on
 // 10 m and 1 m grids, a full sonar update (all five sonars) and one FLS image.
-// Single thread. Goals (issue 3): >= 10 M rays/s on the 10 m grid and >= 10x the
-// marcher; full update < 20 us; FLS image < 1 ms.
+// Single thread. Goals: >= 10 M rays/s on the 10 m grid and >= 10x the marcher; full
+// update < 20 us; FLS image < 1 ms. Then how ray casting grows with the grid: 300 x 300
+// and 3000 x 3000 cells of 10 m, with the heap the World holds.
+//   bench_sonar [--json]     --json: one JSON object instead of the table (tools/sil.sh bench)
+#include <malloc.h>
 #include <time.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <memory>
 #include <random>
 #include <utility>
 #include <vector>
@@ -158,22 +163,65 @@ RayFigures bench_rays(const world::World& w, int n_exact, int n_march) {
   return {exact, march, static_cast<double>(hits) / rays.size(), max_diff, bundle};
 }
 
+// Heap bytes in use (small blocks and mmapped ones).
+size_t heap_bytes() {
+  const struct mallinfo2 m = mallinfo2();
+  return m.uordblks + m.hblkhd;
+}
+
+struct GridScale {
+  int n;
+  double exact_rps, bundle_rps, world_bytes;
+};
+
+// The same rays (per cell of terrain they cross) on a 300 x 300 and a 3000 x 3000 grid of
+// 10 m cells: the cost of a ray depends on the cells it crosses, not on the grid's size,
+// so rays/s should hold while memory grows with the cells.
+std::vector<GridScale> bench_grid_scale() {
+  std::vector<GridScale> out;
+  for (int n : {300, 3000}) {
+    const size_t before = heap_bytes();
+    auto w = std::make_unique<world::World>(make_world(n, 10.0, 0.5));
+    const size_t after = heap_bytes();
+    const RayFigures f = bench_rays(*w, 300'000, 2000);
+    out.push_back({n, f.exact_rps, f.bundle_rps, static_cast<double>(after - before)});
+  }
+  return out;
+}
+
 }  // namespace
 
-int main() {
-  std::printf("bench_sonar (1 thread, thread CPU time, the least of %d runs of each)\n\n", kReps);
-  std::printf("%-26s %13s %13s %13s %7s %6s %12s\n", "ray casting, 50 m rays", "exact random",
-              "exact sonar", "march 0.1 m", "ratio", "hits", "march error");
+int main(int argc, char** argv) {
+  bool json = false;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--json")) {
+      json = true;
+    } else {
+      std::fprintf(stderr,
+                   "usage: bench_sonar [--json]\n  ray casting, sonar update and FLS image "
+                   "timings (thread CPU time); --json prints them as one JSON object\n");
+      return std::strcmp(argv[i], "--help") ? 2 : 0;
+    }
+  }
+  // In JSON mode the table goes to stderr and stdout carries only the JSON.
+  FILE* const table = json ? stderr : stdout;
+  std::fprintf(table, "bench_sonar (1 thread, thread CPU time, the least of %d runs of each)\n\n",
+               kReps);
+  std::fprintf(table, "%-26s %13s %13s %13s %7s %6s %12s\n", "ray casting, 50 m rays",
+               "exact random", "exact sonar", "march 0.1 m", "ratio", "hits", "march error");
   const world::World w10 = make_world(300, 10.0, 0.5);  // 3 km x 3 km, thesis resolution
   const world::World w1 = make_world(2000, 1.0, 0.5);   // 2 km x 2 km at 1 m, with roughness
+  RayFigures figs[2];
+  int gi = 0;
   for (const auto& [name, w] :
        {std::pair{"10 m grid (300 x 300)", &w10}, {"1 m grid (2000 x 2000)", &w1}}) {
-    const RayFigures f = bench_rays(*w, 1'000'000, 20000);
-    std::printf("%-26s %13.3g %13.3g %13.3g %6.0fx %5.0f%% %10.3f m\n", name, f.exact_rps,
-                f.bundle_rps, f.march_rps, f.exact_rps / f.march_rps, 100.0 * f.hit_fraction,
-                f.max_diff_m);
+    const RayFigures f = figs[gi++] = bench_rays(*w, 1'000'000, 20000);
+    std::fprintf(table, "%-26s %13.3g %13.3g %13.3g %6.0fx %5.0f%% %10.3f m\n", name, f.exact_rps,
+                 f.bundle_rps, f.march_rps, f.exact_rps / f.march_rps, 100.0 * f.hit_fraction,
+                 f.max_diff_m);
   }
-  std::printf(
+  std::fprintf(
+      table,
       "  [ray/s]. random: origins anywhere, 20 m above the bottom, directions from 20 deg up to\n"
       "  straight down; sonar: the 157 sonar lines from poses along a track. ratio = exact random\n"
       "  / march (same rays). march error = worst overshoot of the 0.1 m march against the exact\n"
@@ -199,8 +247,8 @@ int main() {
                       for (const auto& p : poses)
                         sink = sink + model.measure(w10, p).fls[22].range_m;
                     });
-  std::printf("%-34s %10.2f us  (%d lines, goal < 20 us)\n", "full sonar update (5 sonars)", us,
-              model.line_count());
+  std::fprintf(table, "%-34s %10.2f us  (%d lines, goal < 20 us)\n", "full sonar update (5 sonars)",
+               us, model.line_count());
 
   // Noise on.
   sensors::SonarConfig nc = sensors::SonarConfig::thesis_default();
@@ -211,7 +259,7 @@ int main() {
                             for (size_t i = 0; i < poses.size(); ++i)
                               sink = sink + noisy.measure(w10, poses[i], i).fls[22].range_m;
                           });
-  std::printf("%-34s %10.2f us\n", "full sonar update, noise on", us_noisy);
+  std::fprintf(table, "%-34s %10.2f us\n", "full sonar update, noise on", us_noisy);
 
   // Clearance queries (the plant's hull axis, 4.5 m, at 20 m altitude).
   const int nq = 2000;
@@ -232,8 +280,8 @@ int main() {
                                Eigen::Vector3d(poses[i].north_m, poses[i].east_m, poses[i].depth_m))
                             .distance_m;
       });
-  std::printf("%-34s %10.2f us  (point: %.2f us)\n", "least distance, 4.5 m segment", us_seg,
-              us_point);
+  std::fprintf(table, "%-34s %10.2f us  (point: %.2f us)\n", "least distance, 4.5 m segment",
+               us_seg, us_point);
 
   // One FLS image. OpenCV on one thread: thread CPU time then counts all of the image's work.
   cv::setNumThreads(1);
@@ -258,11 +306,36 @@ int main() {
                             bytes += img.png.size();
                           }
                         });
-  std::printf("%-34s %10.3f ms  (echo model %.3f ms: %d beams x %d lines x %d bins; %dx%d px)\n",
-              "FLS image, rendered", ms_render, ms_echo, sensors::kFlsBeams,
-              imager.config().lines_per_beam, imager.config().range_bins, imager.config().width_px,
-              imager.config().height_px);
-  std::printf("%-34s %10.3f ms  (PNG %.1f kB; goal for the image < 1 ms)\n",
-              "FLS image, rendered + PNG", ms_png, bytes / 1024.0 / frames);
+  std::fprintf(
+      table, "%-34s %10.3f ms  (echo model %.3f ms: %d beams x %d lines x %d bins; %dx%d px)\n",
+      "FLS image, rendered", ms_render, ms_echo, sensors::kFlsBeams, imager.config().lines_per_beam,
+      imager.config().range_bins, imager.config().width_px, imager.config().height_px);
+  std::fprintf(table, "%-34s %10.3f ms  (PNG %.1f kB; goal for the image < 1 ms)\n",
+               "FLS image, rendered + PNG", ms_png, bytes / 1024.0 / frames);
+
+  const std::vector<GridScale> grids = bench_grid_scale();
+  std::fprintf(table,
+               "\ngrid size, 10 m cells           exact random   exact sonar   World heap\n");
+  for (const GridScale& g : grids)
+    std::fprintf(table, "%4d x %-4d                     %13.3g %13.3g %9.1f MB\n", g.n, g.n,
+                 g.exact_rps, g.bundle_rps, g.world_bytes / 1e6);
+  if (json) {
+    std::printf(
+        "{\"rays_per_s_exact_10m\": %.6g, \"rays_per_s_march_10m\": %.6g, "
+        "\"rays_per_s_sonar_10m\": %.6g, \"rays_per_s_exact_1m\": %.6g, "
+        "\"rays_per_s_march_1m\": %.6g, \"rays_per_s_sonar_1m\": %.6g, "
+        "\"sonar_update_us\": %.4g, \"sonar_update_noise_us\": %.4g, "
+        "\"fls_image_ms\": %.4g, \"fls_image_render_ms\": %.4g, \"fls_echo_ms\": %.4g, "
+        "\"fls_png_bytes\": %.0f, \"fls_beams\": %d, \"grid_scale\": [",
+        figs[0].exact_rps, figs[0].march_rps, figs[0].bundle_rps, figs[1].exact_rps,
+        figs[1].march_rps, figs[1].bundle_rps, us, us_noisy, ms_png, ms_render, ms_echo,
+        static_cast<double>(bytes) / frames, sensors::kFlsBeams);
+    for (size_t i = 0; i < grids.size(); ++i)
+      std::printf(
+          "%s{\"cells\": %d, \"cell_m\": 10, \"rays_per_s_exact\": %.6g, "
+          "\"rays_per_s_sonar\": %.6g, \"world_bytes\": %.0f}",
+          i ? ", " : "", grids[i].n, grids[i].exact_rps, grids[i].bundle_rps, grids[i].world_bytes);
+    std::printf("]}\n");
+  }
   return 0;
 }
