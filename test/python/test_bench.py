@@ -1,6 +1,7 @@
 """Performance tooling: the FLS images switch (the CAS's messages do not change without
-images, in one process and as processes), bench_sonar's JSON with the grid-size scale, and
-the argument checks and table of tools/sil.sh bench."""
+images, in one process and as processes), the polar size estimate of the pictures,
+bench_sonar's JSON with the grid-size scale, and the argument checks and table of
+tools/sil.sh bench."""
 
 from __future__ import annotations
 
@@ -47,6 +48,11 @@ def test_no_images_leaves_the_cas_unchanged(tmp_path, mode):
     assert bench.channel_digest(logs["images"]) == bench.channel_digest(logs["noimages"])
     # the images are most of the log: without them it is less than a third of the size
     assert logs["noimages"].stat().st_size < logs["images"].stat().st_size / 3
+    # the echo levels kept polar weigh a fraction of the picture (speckle: not nothing)
+    est = bench.fls_polar_estimate(logs["images"])
+    assert 20_000 < est["fls_png_bytes_mean"] < 100_000
+    assert 2_000 < est["fls_polar_deflate_bytes_mean"] < est["fls_png_bytes_mean"] / 3
+    assert bench.fls_polar_estimate(logs["noimages"]) == {}
 
 
 def test_host_help_names_the_switch():

@@ -135,6 +135,51 @@ def log_read_rate(log: Path) -> tuple[float, int]:
     return n / best, n
 
 
+def fls_polar_estimate(log: Path) -> dict:
+    """Mean size of the logged FLS pictures, and of the same echo levels kept polar.
+
+    The fan picture is a bilinear remap of n_range_bins x n_beams echo levels; at each
+    bin's centre the picture holds that level. Reading those pixels back gives the polar
+    levels, deflated here at zlib level 1 with PNG's per-row filter byte: what a message
+    carrying the polar levels instead of the picture would weigh.
+    """
+    import io
+    import zlib
+
+    import lcm
+    import numpy as np
+    from PIL import Image
+
+    from auvsil import logs
+
+    decode = logs.lcm_type("sonar_image_t").decode
+    png, polar = [], []
+    index = None
+    for e in lcm.EventLog(str(log), "r"):
+        if e.channel != "FLS_IMAGE":
+            continue
+        m = decode(e.data)
+        if m.encoding != "png" or m.n_bytes <= 0:
+            continue
+        pic = np.asarray(Image.open(io.BytesIO(bytes(m.data))))
+        if index is None:
+            bins = m.min_range_m + (np.arange(m.n_range_bins) + 0.5) * (
+                m.max_range_m - m.min_range_m) / m.n_range_bins
+            phi = (np.arange(m.n_beams) + 0.5) / m.n_beams * m.fov_rad - 0.5 * m.fov_rad
+            r, p = np.meshgrid(bins, phi, indexing="ij")
+            x = np.rint(m.apex_x_px + r * np.sin(p) / m.metres_per_px).astype(int)
+            y = np.rint(m.apex_y_px - r * np.cos(p) / m.metres_per_px).astype(int)
+            index = (np.clip(y, 0, pic.shape[0] - 1), np.clip(x, 0, pic.shape[1] - 1))
+        levels = pic[index].astype(np.uint8)
+        rows = np.hstack([np.zeros((levels.shape[0], 1), np.uint8), levels])
+        png.append(m.n_bytes)
+        polar.append(len(zlib.compress(rows.tobytes(), 1)))
+    if not png:
+        return {}
+    return {"fls_png_bytes_mean": float(np.mean(png)),
+            "fls_polar_deflate_bytes_mean": float(np.mean(polar))}
+
+
 def missions(bin_dir: Path, work: Path) -> tuple[dict, dict]:
     runs = {
         "multi_images": [],
@@ -161,6 +206,7 @@ def missions(bin_dir: Path, work: Path) -> tuple[dict, dict]:
                                     and res["single"]["digest"]
                                     == res["single_noimages"]["digest"]),
         "cas_same_single_and_multi": mi["digest"] == res["single"]["digest"],
+        **fls_polar_estimate(log),
     }
     for k in ("completed", "collided", "min_clearance_m"):
         fig[f"mission_{k}"] = mi[k]
@@ -240,6 +286,8 @@ def table(fig: dict) -> str:
         ("log_bytes_per_sim_hour", "B", "run log per simulated hour, images", "<= 2.5e8"),
         ("log_bytes_per_sim_hour_noimages", "B", "run log per simulated hour, no images", ""),
         ("log_events_per_s", "1/s", "log events indexed + decoded", ">= 2e5"),
+        ("fls_png_bytes_mean", "B", "one logged FLS picture (PNG)", ""),
+        ("fls_polar_deflate_bytes_mean", "B", "its echo levels kept polar, deflated", ""),
     ]
     lines = [f"{'figure':<34}{'value':>14}  {'unit':<6}{'goal':<10}what"]
     for key, unit, what, goal in rows:
