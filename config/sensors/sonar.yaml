@@ -67,6 +67,7 @@ image:                            # FLS_IMAGE fan picture (5 Hz)
   speckle: true
   colormap: copper                # copper | bone | hot | jet | viridis | gray
   png_compression: 1              # ISA-L deflate level 0-3 (1: fast, zlib-1 size)
+  message: polar                  # polar: FLS_IMAGE carries the echo levels (png-polar), viewers draw the fan; picture: the fan itself (png)
   seed: 1
 
 world:                            # how the terrain grids are read

@@ -55,6 +55,8 @@ FlsImager::FlsImager(const SonarConfig& sonar, const FlsImageConfig& cfg)
     throw ConfigError("fls image: pulse_length_m and pattern_sigma_fraction must be > 0");
   if (cfg_.png_compression < 0 || cfg_.png_compression > 3)
     throw ConfigError("fls image: png_compression must be in [0, 3]");
+  if (cfg_.message != "polar" && cfg_.message != "picture")
+    throw ConfigError("fls image: message must be polar or picture");
   // The echo model's lines: across each beam, weighted by a Gaussian pattern.
   const FlsMount& f = sonar_.fls;
   const double step = f.fov_rad / kFlsBeams;
@@ -123,6 +125,11 @@ FlsImager::FlsImager(const SonarConfig& sonar, const FlsImageConfig& cfg)
     cv::putText(overlay, buf, at, cv::FONT_HERSHEY_PLAIN, 0.8, ink, 1, cv::LINE_8);
   }
   const double a0 = f.configuration == FlsConfiguration::kVertical ? -f.tilt_rad : f.azimuth_rad;
+  {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6f", a0 * kRad2Deg);
+    axis_deg_text_ = buf;
+  }
   for (int k = -1; k <= 1; ++k) {
     const double phi = k * half;
     const cv::Point end(apex.x + static_cast<int>(std::lround(rmax / m_per_px_ * std::sin(phi))),
@@ -224,8 +231,8 @@ void FlsImager::echo(const world::World& world, const Pose& pose, uint64_t key, 
   db *= static_cast<float>(10.0 / std::log(10.0));
 }
 
-void FlsImager::render(const world::World& world, const Pose& pose, uint64_t key, FlsImage& out,
-                       bool encode, bool want_bgr) const {
+void FlsImager::levels(const world::World& world, const Pose& pose, uint64_t key,
+                       FlsImage& out) const {
   echo(world, pose, key, out.db);
   // out.polar is a view into `bordered`, which has a one-sample zero border; reused across
   // frames (the border is never written).
@@ -237,13 +244,29 @@ void FlsImager::render(const world::World& world, const Pose& pose, uint64_t key
       ofs != cv::Point(1, 1)) {
     out.polar = cv::Mat::zeros(nb + 2, kFlsBeams + 2, CV_8U)(cv::Rect(1, 1, kFlsBeams, nb));
   }
-  cv::Mat bordered = out.polar;
-  bordered.adjustROI(1, 1, 1, 1);
   // dB -> levels 1..254 (0 and 255 are reserved for the background and the overlay).
   const double scale = 253.0 / (cfg_.display_max_db - cfg_.display_min_db);
   out.db.convertTo(out.polar, CV_8U, scale, 1.0 - cfg_.display_min_db * scale);
   cv::min(out.polar, 254, out.polar);
   cv::max(out.polar, 1, out.polar);
+  out.metres_per_px = m_per_px_;
+  out.apex_x_px = apex_x_;
+  out.apex_y_px = apex_y_;
+}
+
+void FlsImager::encode_polar(FlsImage& out) const {
+  cv::flip(out.polar, out.polar_top_far, 0);
+  // The fan's axis (elevation of a vertical FLS, bearing of a horizontal one) labels the
+  // drawn fan's edges as the picture does.
+  encode_png_palette(out.polar_top_far, palette_, cfg_.png_compression, out.polar_png,
+                     "fan_axis_deg", axis_deg_text_);
+}
+
+void FlsImager::render(const world::World& world, const Pose& pose, uint64_t key, FlsImage& out,
+                       bool encode, bool want_bgr) const {
+  levels(world, pose, key, out);
+  cv::Mat bordered = out.polar;
+  bordered.adjustROI(1, 1, 1, 1);
   // Index 0 outside the fan; the bands cover every pixel inside it.
   const int w = cfg_.width_px, h = cfg_.height_px;
   if (out.indexed.rows != h || out.indexed.cols != w || out.indexed.type() != CV_8U ||
@@ -258,9 +281,6 @@ void FlsImager::render(const world::World& world, const Pose& pose, uint64_t key
   uchar* const pix = out.indexed.data;
   for (const cv::Point& q : overlay_px_) pix[q.y * w + q.x] = 255;
   if (want_bgr) cv::applyColorMap(out.indexed, out.bgr, palette_lut_);
-  out.metres_per_px = m_per_px_;
-  out.apex_x_px = apex_x_;
-  out.apex_y_px = apex_y_;
   if (encode)
     encode_png_palette(out.indexed, palette_, cfg_.png_compression, out.png);
   else
@@ -274,13 +294,13 @@ void FlsImager::to_message(const FlsImage& img, sonar_image_t& msg) const {
   msg.fov_rad = sonar_.fls.fov_rad;
   msg.n_beams = kFlsBeams;
   msg.n_range_bins = cfg_.range_bins;
-  msg.width_px = img.indexed.cols;
-  msg.height_px = img.indexed.rows;
-  msg.metres_per_px = img.metres_per_px;
-  msg.apex_x_px = img.apex_x_px;
-  msg.apex_y_px = img.apex_y_px;
-  msg.encoding = "png";
-  msg.data = img.png;
+  msg.width_px = cfg_.width_px;
+  msg.height_px = cfg_.height_px;
+  msg.metres_per_px = m_per_px_;
+  msg.apex_x_px = apex_x_;
+  msg.apex_y_px = apex_y_;
+  msg.encoding = polar_message() ? "png-polar" : "png";
+  msg.data = polar_message() ? img.polar_png : img.png;
   msg.n_bytes = static_cast<int32_t>(msg.data.size());
 }
 

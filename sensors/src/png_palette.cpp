@@ -45,7 +45,8 @@ struct Scratch {
 }  // namespace
 
 void encode_png_palette(const cv::Mat& img, const std::array<cv::Vec3b, 256>& pal, int level,
-                        std::vector<uint8_t>& out) {
+                        std::vector<uint8_t>& out, const std::string& keyword,
+                        const std::string& text) {
   if (img.type() != CV_8UC1 || img.empty())
     throw std::invalid_argument("encode_png_palette: needs a CV_8UC1 image");
   if (level < ISAL_DEF_MIN_LEVEL || level > ISAL_DEF_MAX_LEVEL)
@@ -64,7 +65,8 @@ void encode_png_palette(const cv::Mat& img, const std::array<cv::Vec3b, 256>& pa
   // Signature, IHDR (8 + 25), PLTE (12 + 768), IDAT (12 + at most the input plus stored-block
   // headers and the zlib header and trailer), IEND (12).
   const size_t idat_max = s.raw.size() + 5 * (s.raw.size() / 16384 + 1) + 1024;
-  out.resize(8 + 25 + 12 + 768 + 12 + idat_max + 12);
+  const size_t text_n = keyword.empty() ? 0 : keyword.size() + 1 + text.size();
+  out.resize(8 + 25 + 12 + 768 + (text_n ? 12 + text_n : 0) + 12 + idat_max + 12);
   uint8_t* p = out.data();
   static const uint8_t sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
   std::memcpy(p, sig, 8);
@@ -84,6 +86,12 @@ void encode_png_palette(const cv::Mat& img, const std::array<cv::Vec3b, 256>& pa
     *d++ = pal[i][0];
   }
   p = close_chunk(p, "PLTE", 768);
+  if (text_n) {  // tEXt: keyword, a zero byte, the text (Latin-1)
+    std::memcpy(p + 8, keyword.data(), keyword.size());
+    p[8 + keyword.size()] = 0;
+    std::memcpy(p + 9 + keyword.size(), text.data(), text.size());
+    p = close_chunk(p, "tEXt", text_n);
+  }
 
   isal_zstream& zs = s.zs;
   isal_deflate_stateless_init(&zs);

@@ -79,11 +79,26 @@ void apply_sonar_yaml(const config::Node& n, SonarFileConfig& cfg) {
         static_cast<uint64_t>(z->integer_or("seed", static_cast<int64_t>(c.seed), 0, INT64_MAX));
   }
   if (auto im = n.maybe_child("image")) {
-    im->only_keys({"enabled", "range_bins", "lines_per_beam", "min_range_m", "width_px",
-                   "height_px", "backscatter_db", "spreading_db_per_decade", "tvg_db_per_decade",
-                   "absorption_db_per_m", "pattern_sigma_fraction", "pulse_length_m",
-                   "noise_floor_db", "display_min_db", "display_max_db", "speckle", "colormap",
-                   "png_compression", "seed"});
+    im->only_keys({"enabled",
+                   "range_bins",
+                   "lines_per_beam",
+                   "min_range_m",
+                   "width_px",
+                   "height_px",
+                   "backscatter_db",
+                   "spreading_db_per_decade",
+                   "tvg_db_per_decade",
+                   "absorption_db_per_m",
+                   "pattern_sigma_fraction",
+                   "pulse_length_m",
+                   "noise_floor_db",
+                   "display_min_db",
+                   "display_max_db",
+                   "speckle",
+                   "colormap",
+                   "png_compression",
+                   "seed",
+                   "message"});
     FlsImageConfig& c = cfg.image;
     cfg.image_enabled = im->boolean_or("enabled", cfg.image_enabled);
     c.range_bins = static_cast<int>(im->integer_or("range_bins", c.range_bins, 16, 4096));
@@ -107,6 +122,7 @@ void apply_sonar_yaml(const config::Node& n, SonarFileConfig& cfg) {
         im->choice_or("colormap", c.colormap, {"copper", "bone", "hot", "jet", "viridis", "gray"});
     c.png_compression =
         static_cast<int>(im->integer_or("png_compression", c.png_compression, 0, 3));
+    c.message = im->choice_or("message", c.message, {"polar", "picture"});
     c.seed =
         static_cast<uint64_t>(im->integer_or("seed", static_cast<int64_t>(c.seed), 0, INT64_MAX));
     if (c.display_max_db <= c.display_min_db)

@@ -48,8 +48,10 @@ class SonarNode : public runtime::NodeBase {
         truth_(add_output<sonar_truth_t>(
             "SONAR_TRUTH", 10.0,
             "truth only (logger, metrics, plots): noise-free ranges and what each sonar hit")),
-        image_(add_output<sonar_image_t>("FLS_IMAGE", 5.0,
-                                         "FLS fan picture (PNG) with its geometry")) {}
+        image_(add_output<sonar_image_t>(
+            "FLS_IMAGE", 5.0,
+            "FLS echo levels (png-polar: beams x range bins) or fan picture (png), with the "
+            "picture's geometry")) {}
 
   std::vector<std::pair<std::string, std::string>> options() const override {
     return {
@@ -127,7 +129,13 @@ class SonarNode : public runtime::NodeBase {
     ranges_.publish(msg);
     truth_.publish(truth);
     if (imager_ && pose && (steps_ % 2 == 0)) {
-      imager_->render(*world_, *pose, static_cast<uint64_t>(ctx.utime_us), img_);
+      const auto key = static_cast<uint64_t>(ctx.utime_us);
+      // The Cartesian picture only when it is sent or written to a file.
+      if (!imager_->polar_message() || !frames_dir_.empty())
+        imager_->render(*world_, *pose, key, img_);
+      else
+        imager_->levels(*world_, *pose, key, img_);
+      if (imager_->polar_message()) imager_->encode_polar(img_);
       sonar_image_t im{};
       imager_->to_message(img_, im);
       image_.publish(im);

@@ -1,5 +1,5 @@
 """Performance tooling: the FLS images switch (the CAS's messages do not change without
-images, in one process and as processes), the polar size estimate of the pictures,
+images, in one process and as processes), the FLS payload sizes and the polar estimate,
 bench_sonar's JSON with the grid-size scale, and the argument checks and table of
 tools/sil.sh bench."""
 
@@ -46,13 +46,34 @@ def test_no_images_leaves_the_cas_unchanged(tmp_path, mode):
     assert "FLS_IMAGE" not in without
     assert without["CAS_STATUS"] == with_img["CAS_STATUS"] >= 1400
     assert bench.channel_digest(logs["images"]) == bench.channel_digest(logs["noimages"])
-    # the images are most of the log: without them it is less than a third of the size
-    assert logs["noimages"].stat().st_size < logs["images"].stat().st_size / 3
-    # the echo levels kept polar weigh a fraction of the picture (speckle: not nothing)
-    est = bench.fls_polar_estimate(logs["images"])
-    assert 20_000 < est["fls_png_bytes_mean"] < 100_000
-    assert 2_000 < est["fls_polar_deflate_bytes_mean"] < est["fls_png_bytes_mean"] / 3
-    assert bench.fls_polar_estimate(logs["noimages"]) == {}
+    # the echo levels at 5 Hz are about half of the log
+    assert logs["noimages"].stat().st_size < 0.75 * logs["images"].stat().st_size
+    est = bench.fls_sizes(logs["images"])
+    assert est["fls_encoding"] == "png-polar"  # the repo's default: the echo levels
+    assert 2_000 < est["fls_message_bytes_mean"] < 20_000
+    assert bench.fls_sizes(logs["noimages"]) == {}
+
+
+def test_polar_estimate_of_pictures_is_the_polar_message_size(tmp_path):
+    # The same pings as pictures (png) and as echo levels (png-polar): the estimate read back
+    # from the pictures is the polar messages' size within a few per cent (PNG chunks, the
+    # fixed-point remap's rounding).
+    scen = tmp_path / "pictures.yaml"
+    doc = (RUGGED.read_text().replace("terrain/rugged_terrain_bottom.asc",
+                                      str(RUGGED.parent / "terrain/rugged_terrain_bottom.asc"))
+           + "sonar:\n  image: {message: picture}\n")
+    scen.write_text(doc)
+    sizes = {}
+    for label, s in (("picture", scen), ("polar", RUGGED)):
+        out = tmp_path / label
+        res = sil("run", s, "--no-plots", "--max-time-s", 60, "--out", out, "--host")
+        assert res.returncode == 0, res.stderr
+        sizes[label] = bench.fls_sizes(out / "run.lcmlog")
+    pic, pol = sizes["picture"], sizes["polar"]
+    assert pic["fls_encoding"] == "png" and pol["fls_encoding"] == "png-polar"
+    assert pic["fls_png_bytes_mean"] > 4 * pol["fls_message_bytes_mean"]
+    assert pic["fls_polar_deflate_bytes_mean"] == pytest.approx(pol["fls_message_bytes_mean"],
+                                                                rel=0.1)
 
 
 def test_host_help_names_the_switch():

@@ -426,6 +426,7 @@ TEST(SonarConfigFile, RepoFileMatchesThesisAndRefusesBadValues) {
   refuses("noise: {grazing_dropout_deg: 95}\n", "grazing_dropout_deg");
   refuses("noise: {spurious_probability: -0.1}\n", "spurious_probability");
   refuses("image: {png_compression: 4}\n", "png_compression");
+  refuses("image: {message: jpeg}\n", "message");
 }
 
 TEST(FlsImage, WallEchoAtItsRangeDeterministicPng) {
@@ -462,12 +463,56 @@ TEST(FlsImage, WallEchoAtItsRangeDeterministicPng) {
   EXPECT_NEAR(ic.min_range_m + (maxloc.y + 0.5) * bin_m, 30.0 / std::cos(0.0), 1.0);
   // Nothing beyond the wall (shadow): far bins sit at the noise floor, well below the echo.
   EXPECT_LT(a.polar.at<uchar>(ic.range_bins - 3, 22) + 40, a.polar.at<uchar>(maxloc.y, 22));
+  // A "picture" message carries the fan itself.
+  FlsImageConfig pc = ic;
+  pc.message = "picture";
   auvsil::sonar_image_t msg{};
-  imager.to_message(a, msg);
+  FlsImager(c, pc).to_message(a, msg);
   EXPECT_EQ(msg.n_beams, 45);
   EXPECT_EQ(msg.encoding, "png");
   EXPECT_EQ(msg.n_bytes, static_cast<int32_t>(a.png.size()));
+  EXPECT_EQ(msg.width_px, ic.width_px);
   EXPECT_GT(msg.metres_per_px, 0.0);
+}
+
+TEST(FlsImage, PolarMessageHoldsTheExactEchoLevels) {
+  const World w(sample(
+      120, 5.0, [](double n, double e) { return -120.0 + 10.0 * std::sin(0.05 * n + 0.03 * e); },
+      -300.0, -300.0));
+  const FlsImageConfig ic;  // the default message: polar
+  ASSERT_EQ(ic.message, "polar");
+  const FlsImager imager(SonarConfig::thesis_default(), ic);
+  Pose p;
+  p.depth_m = 100.0;
+  p.pitch_rad = 0.1;
+  FlsImage pic, pol;
+  imager.render(w, p, 3, pic, true);
+  imager.levels(w, p, 3, pol);
+  EXPECT_TRUE(pol.indexed.empty());  // no picture drawn
+  EXPECT_EQ(cv::norm(pol.polar, pic.polar, cv::NORM_INF), 0.0);
+  imager.encode_polar(pol);
+  // Decoded through the palette: the levels, top row the farthest bin.
+  cv::Mat lut(256, 1, CV_8UC3), want, flipped;
+  for (int i = 0; i < 256; ++i) lut.at<cv::Vec3b>(i) = imager.palette()[i];
+  cv::flip(pic.polar, flipped, 0);
+  cv::applyColorMap(flipped, want, lut);
+  const cv::Mat got = cv::imdecode(pol.polar_png, cv::IMREAD_COLOR);
+  ASSERT_EQ(got.cols, kFlsBeams);
+  ASSERT_EQ(got.rows, ic.range_bins);
+  EXPECT_EQ(cv::norm(got, want, cv::NORM_INF), 0.0);
+  // The fan's axis travels as a tEXt chunk; the message has the picture's geometry.
+  const std::string bytes(pol.polar_png.begin(), pol.polar_png.end());
+  EXPECT_NE(bytes.find(std::string("tEXtfan_axis_deg\0", 17)), std::string::npos);
+  auvsil::sonar_image_t msg{};
+  imager.to_message(pol, msg);
+  EXPECT_EQ(msg.encoding, "png-polar");
+  EXPECT_EQ(msg.data, pol.polar_png);
+  EXPECT_EQ(msg.width_px, ic.width_px);
+  EXPECT_EQ(msg.height_px, ic.height_px);
+  EXPECT_DOUBLE_EQ(msg.metres_per_px, pic.metres_per_px);
+  EXPECT_DOUBLE_EQ(msg.apex_x_px, pic.apex_x_px);
+  // A fifth of the picture's bytes or less.
+  EXPECT_LT(5 * pol.polar_png.size(), pic.png.size());
 }
 
 TEST(FlsImage, PalettePngDecodesAtEveryLevel) {

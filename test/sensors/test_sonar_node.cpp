@@ -114,10 +114,21 @@ TEST(SonarNode, PublishesRangesAt10HzAndImagesAt5Hz) {
   EXPECT_EQ(last.sss_port_status, sonar_ranges_t::STATUS_VALID);
   ASSERT_FALSE(r.images.empty());
   const sonar_image_t& im = r.images.back();
-  EXPECT_EQ(im.encoding, "png");
+  // The repo's default: the echo levels, a palette PNG of beams x range bins (IHDR's width
+  // and height, big-endian at bytes 16 and 20), with the picture's geometry beside them.
+  EXPECT_EQ(im.encoding, "png-polar");
   EXPECT_GT(im.n_bytes, 1000);
   EXPECT_EQ(im.n_beams, 45);
   EXPECT_EQ(im.data[1], 'P');
+  auto be32 = [&](int at) {
+    return (im.data[at] << 24) | (im.data[at + 1] << 16) | (im.data[at + 2] << 8) | im.data[at + 3];
+  };
+  EXPECT_EQ(be32(16), im.n_beams);
+  EXPECT_EQ(be32(20), im.n_range_bins);
+  EXPECT_EQ(im.data[25], 3);  // colour type: palette
+  EXPECT_EQ(im.width_px, 360);
+  EXPECT_EQ(im.height_px, 440);
+  EXPECT_GT(im.metres_per_px, 0.0);
 }
 
 TEST(SonarNode, SameRunSameBytes) {

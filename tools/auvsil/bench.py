@@ -135,13 +135,14 @@ def log_read_rate(log: Path) -> tuple[float, int]:
     return n / best, n
 
 
-def fls_polar_estimate(log: Path) -> dict:
-    """Mean size of the logged FLS pictures, and of the same echo levels kept polar.
+def fls_sizes(log: Path) -> dict:
+    """Mean size of the logged FLS_IMAGE payloads, and for pictures (png) of the same echo
+    levels kept polar.
 
     The fan picture is a bilinear remap of n_range_bins x n_beams echo levels; at each
     bin's centre the picture holds that level. Reading those pixels back gives the polar
-    levels, deflated here at zlib level 1 with PNG's per-row filter byte: what a message
-    carrying the polar levels instead of the picture would weigh.
+    levels, deflated here at zlib level 1 with PNG's per-row filter byte: what a png-polar
+    message of the same pings weighs, within its PNG chunks.
     """
     import io
     import zlib
@@ -153,12 +154,14 @@ def fls_polar_estimate(log: Path) -> dict:
     from auvsil import logs
 
     decode = logs.lcm_type("sonar_image_t").decode
-    png, polar = [], []
+    png, polar, sizes, encodings = [], [], [], set()
     index = None
     for e in lcm.EventLog(str(log), "r"):
         if e.channel != "FLS_IMAGE":
             continue
         m = decode(e.data)
+        sizes.append(m.n_bytes)
+        encodings.add(m.encoding)
         if m.encoding != "png" or m.n_bytes <= 0:
             continue
         pic = np.asarray(Image.open(io.BytesIO(bytes(m.data))))
@@ -174,10 +177,14 @@ def fls_polar_estimate(log: Path) -> dict:
         rows = np.hstack([np.zeros((levels.shape[0], 1), np.uint8), levels])
         png.append(m.n_bytes)
         polar.append(len(zlib.compress(rows.tobytes(), 1)))
-    if not png:
+    if not sizes:
         return {}
-    return {"fls_png_bytes_mean": float(np.mean(png)),
-            "fls_polar_deflate_bytes_mean": float(np.mean(polar))}
+    out = {"fls_message_bytes_mean": float(np.mean(sizes)),
+           "fls_encoding": ",".join(sorted(encodings))}
+    if png:
+        out.update({"fls_png_bytes_mean": float(np.mean(png)),
+                    "fls_polar_deflate_bytes_mean": float(np.mean(polar))})
+    return out
 
 
 def missions(bin_dir: Path, work: Path) -> tuple[dict, dict]:
@@ -206,7 +213,7 @@ def missions(bin_dir: Path, work: Path) -> tuple[dict, dict]:
                                     and res["single"]["digest"]
                                     == res["single_noimages"]["digest"]),
         "cas_same_single_and_multi": mi["digest"] == res["single"]["digest"],
-        **fls_polar_estimate(log),
+        **fls_sizes(log),
     }
     for k in ("completed", "collided", "min_clearance_m"):
         fig[f"mission_{k}"] = mi[k]
@@ -286,6 +293,7 @@ def table(fig: dict) -> str:
         ("log_bytes_per_sim_hour", "B", "run log per simulated hour, images", "<= 2.5e8"),
         ("log_bytes_per_sim_hour_noimages", "B", "run log per simulated hour, no images", ""),
         ("log_events_per_s", "1/s", "log events indexed + decoded", ">= 2e5"),
+        ("fls_message_bytes_mean", "B", "one logged FLS_IMAGE payload", ""),
         ("fls_png_bytes_mean", "B", "one logged FLS picture (PNG)", ""),
         ("fls_polar_deflate_bytes_mean", "B", "its echo levels kept polar, deflated", ""),
     ]

@@ -2,7 +2,8 @@
 
 Sources: a folder of PNG frames (``auvsil_sonar --fls-frames DIR`` writes
 ``fls_<utime>.png``; frames are taken in name order) or an LCM log with the
-``FLS_IMAGE`` channel (``sonar_image_t``, PNG payloads).
+``FLS_IMAGE`` channel (``sonar_image_t``, ``png`` pictures or ``png-polar`` echo levels
+drawn as the fan by ``auvsil.fls``).
 
     python -m auvsil.fls_video runs/x/run.lcmlog -o fls.gif [--fps 5] [--every 2]
     python -m auvsil.fls_video frames/ -o fls.gif
@@ -14,7 +15,6 @@ The frame rate defaults to the images' own rate (5 Hz); ``--speed`` plays faster
 from __future__ import annotations
 
 import argparse
-import io
 import shutil
 import subprocess
 import sys
@@ -22,6 +22,8 @@ import tempfile
 from pathlib import Path
 
 from PIL import Image
+
+from . import fls
 
 
 def frames_from_folder(folder) -> list[Image.Image]:
@@ -40,11 +42,11 @@ def frames_from_log(path, channel: str = "FLS_IMAGE") -> tuple[list[Image.Image]
     ch = log[channel]
     frames, times = [], []
     for i in range(len(ch)):
-        msg = ch.message(i)
-        if msg.encoding != "png" or msg.n_bytes <= 0:
+        rgb = fls.picture(ch.message(i))
+        if rgb is None:
             continue
-        frames.append(Image.open(io.BytesIO(bytes(msg.data))).convert("RGB"))
-        times.append(msg.utime * 1e-6)
+        frames.append(Image.fromarray(rgb))
+        times.append(ch.message(i).utime * 1e-6)
     if not frames:
         raise ValueError(f"{path}: {channel} holds no PNG images")
     return frames, times

@@ -20,7 +20,6 @@ exits; ``--summary`` prints what was received as JSON. It prints
 from __future__ import annotations
 
 import argparse
-import io
 import json
 import os
 import sys
@@ -50,7 +49,7 @@ class LiveState:
         self.mode_t, self.mode = [], []
         self.mode_name = ""
         self.reason = ""
-        self.fls = None  # (utime, png bytes, configuration)
+        self.fls = None  # (utime, sonar_image_t, configuration)
         self.last_msg_wall = None
         self.T = {k: lcm_type(v) for k, v in (
             ("state", "vehicle_state_t"), ("clearance", "clearance_t"),
@@ -92,8 +91,8 @@ class LiveState:
                 self.mode_name, self.reason = m.mode_name, m.reason
             elif channel == "FLS_IMAGE":
                 m = self.T["image"].decode(data)
-                if m.encoding.lower() == "png":
-                    self.fls = (m.utime, bytes(m.data), int(m.fls_configuration))
+                if m.encoding.lower() in ("png", "png-polar"):
+                    self.fls = (m.utime, m, int(m.fls_configuration))
         except (ValueError, Exception):  # noqa: BLE001 - a bad message is counted, not fatal
             self.bad += 1
 
@@ -176,12 +175,12 @@ class LiveFigure:
                      fontsize=9, loc="left")
 
         if s.fls is not None and s.fls[0] != self._fls_shown:
-            import matplotlib.image as mpimg
+            from . import fls
 
             try:
-                img = mpimg.imread(io.BytesIO(s.fls[1]), format="png")
+                img = fls.picture(s.fls[1])
                 self.ax_fls.cla()
-                self.ax_fls.imshow(img, cmap="copper" if img.ndim == 2 else None)
+                self.ax_fls.imshow(img)
                 conf = "vertical" if s.fls[2] == 0 else "horizontal"
                 self.ax_fls.set_title(f"FLS ({conf}) t = {s.fls[0] * 1e-6:.1f} s")
                 self._fls_shown = s.fls[0]

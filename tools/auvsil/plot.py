@@ -27,7 +27,6 @@ the path is depth + true altitude from CLEARANCE_TRUTH.
 from __future__ import annotations
 
 import argparse
-import io
 import math
 import sys
 from pathlib import Path
@@ -446,15 +445,11 @@ def plot_3d(rd: RunData, path: Path):
 
 
 def decode_fls(ch, i):
-    """FLS image i as an array (PNG decoded), or None if not decodable."""
-    import matplotlib.image as mpimg
+    """FLS image i as an RGB array (auvsil.fls.picture), or None if not decodable."""
+    from . import fls
 
-    enc = str(ch.encoding[i]).lower()
-    data = ch.data[i]
-    if enc != "png" or not data:
-        return None
     try:
-        return mpimg.imread(io.BytesIO(bytes(data)), format="png")
+        return fls.picture(ch.message(i))
     except Exception:  # noqa: BLE001 - a broken picture is skipped
         return None
 

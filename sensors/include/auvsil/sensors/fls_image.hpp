@@ -52,6 +52,12 @@ struct FlsImageConfig {
   std::string colormap = "copper";  // copper | bone | hot | jet | viridis | gray
   int png_compression = 1;          // [0-3] ISA-L deflate level (0 fastest, 3 smallest)
   uint64_t seed = 1;
+  // What FLS_IMAGE carries: "polar", the echo levels as a palette PNG of n_beams x
+  // n_range_bins pixels (encoding "png-polar": column = beam, left to right; top row =
+  // farthest bin), which the viewers draw as the fan; or "picture", the Cartesian fan
+  // itself (encoding "png"). The same picture either way, at a fifth of the bytes and
+  // without the remap and its deflate in the sonar.
+  std::string message = "polar";
 };
 
 // The picture is colour-mapped: `indexed` holds palette indices (0 = outside the
@@ -64,15 +70,19 @@ struct FlsImage {
                     // (a view into a copy with a one-sample zero border, the remap's source)
   cv::Mat indexed;  // CV_8U fan picture, palette indices
   cv::Mat bgr;      // CV_8UC3 fan picture (filled when render(..., want_bgr))
-  std::vector<uint8_t> png;  // encoded picture (empty when not encoded)
+  std::vector<uint8_t> png;        // encoded picture (empty when not encoded)
+  cv::Mat polar_top_far;           // CV_8U polar flipped: row 0 farthest (what png-polar holds)
+  std::vector<uint8_t> polar_png;  // palette PNG of polar_top_far (encode_polar)
   double metres_per_px = 0.0;
   double apex_x_px = 0.0, apex_y_px = 0.0;
 };
 
 // A palette PNG (colour type 3, 8 bit, filter None) of an 8-bit index image, palette in
-// BGR, deflated with ISA-L at `level` in [0, 3]; into `out` (its capacity is reused).
+// BGR, deflated with ISA-L at `level` in [0, 3]; into `out` (its capacity is reused). A
+// non-empty keyword adds a tEXt chunk (keyword, text) after the palette.
 void encode_png_palette(const cv::Mat& indexed, const std::array<cv::Vec3b, 256>& palette_bgr,
-                        int level, std::vector<uint8_t>& out);
+                        int level, std::vector<uint8_t>& out, const std::string& keyword = "",
+                        const std::string& text = "");
 std::vector<uint8_t> encode_png_palette(const cv::Mat& indexed,
                                         const std::array<cv::Vec3b, 256>& palette_bgr,
                                         int level = 1);
@@ -85,11 +95,17 @@ class FlsImager {
 
   // Echo intensities [dB] per (bin, beam) for the pose; key selects the speckle draw.
   void echo(const world::World& world, const Pose& pose, uint64_t key, cv::Mat& db) const;
+  // Echo and its 8-bit levels (out.polar) with the picture's geometry: no picture.
+  void levels(const world::World& world, const Pose& pose, uint64_t key, FlsImage& out) const;
+  // out.polar as a palette PNG into out.polar_png (what a "polar" message carries).
+  void encode_polar(FlsImage& out) const;
   // Echo, picture and (optionally) PNG.
   void render(const world::World& world, const Pose& pose, uint64_t key, FlsImage& out,
               bool encode = true, bool want_bgr = false) const;
   const std::array<cv::Vec3b, 256>& palette() const { return palette_; }
+  // The message of config().message: png-polar from img.polar_png, else png from img.png.
   void to_message(const FlsImage& img, sonar_image_t& msg) const;
+  bool polar_message() const { return cfg_.message == "polar"; }
 
  private:
   SonarConfig sonar_;
@@ -104,7 +120,8 @@ class FlsImager {
   std::array<cv::Vec3b, 256> palette_{};
   cv::Mat palette_lut_;  // 256 x 1 CV_8UC3
   double m_per_px_ = 0.0, apex_x_ = 0.0, apex_y_ = 0.0;
-  std::vector<float> expo_;  // exponential(1) samples for speckle
+  std::string axis_deg_text_;  // the fan's axis [deg], the png-polar's fan_axis_deg
+  std::vector<float> expo_;    // exponential(1) samples for speckle
 };
 
 }  // namespace auvsil::sensors
