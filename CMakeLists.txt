@@ -13,6 +13,8 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(AUVSIL_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(AUVSIL_BUILD_JAVA "Build the Java LCM types jar for lcm-spy" ON)
+# libFuzzer targets (test/fuzz, docs/fuzzing.md): needs clang; preset fuzz sets the flags.
+option(AUVSIL_FUZZ "Build the fuzz targets as libFuzzer fuzzers (clang)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
@@ -73,4 +75,8 @@ if(TARGET auvsil_plant_node AND TARGET auvsil_sonar_node AND TARGET auvsil_gnc_n
 endif()
 if(AUVSIL_BUILD_TESTS AND EXISTS ${PROJECT_SOURCE_DIR}/test/CMakeLists.txt)
   add_subdirectory(test)
+endif()
+# The fuzz targets: fuzzers with AUVSIL_FUZZ, else corpus replays in ctest.
+if(AUVSIL_FUZZ OR AUVSIL_BUILD_TESTS)
+  add_subdirectory(test/fuzz)
 endif()

@@ -5,7 +5,8 @@
 #      redone only when requirements.txt or tools/pyproject.toml change;
 #   3. CMake configure (preset, default release) and build.
 # Idempotent: a second run with nothing changed takes seconds.
-# Usage: tools/bootstrap.sh [--preset release|debug|asan] [--no-build]
+# Usage: tools/bootstrap.sh [--preset release|debug|asan|fuzz] [--no-build]
+#   (fuzz: the libFuzzer targets of test/fuzz, with clang-14; docs/fuzzing.md)
 set -euo pipefail
 
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -16,11 +17,11 @@ while [[ $# -gt 0 ]]; do
   case "$1" in
     --preset) PRESET=${2:?--preset needs a name}; shift 2 ;;
     --no-build) BUILD=0; shift ;;
-    -h|--help) sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "bootstrap.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
-case "$PRESET" in release|debug|asan) ;; *) echo "bootstrap.sh: unknown preset '$PRESET'" >&2; exit 2 ;; esac
+case "$PRESET" in release|debug|asan|fuzz) ;; *) echo "bootstrap.sh: unknown preset '$PRESET'" >&2; exit 2 ;; esac
 
 say() { printf '[bootstrap] %s\n' "$*"; }
 
@@ -33,6 +34,8 @@ APT_PACKAGES=(
   python3 python3-venv clang-format
   chromium  # headless, for the test that opens the run report's 3-D viewer
 )
+# The fuzz preset builds with clang and links libFuzzer (in libclang-rt-14-dev).
+[[ $PRESET == fuzz ]] && APT_PACKAGES+=(clang-14 libclang-rt-14-dev)
 missing=()
 for p in "${APT_PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
