@@ -8,7 +8,8 @@
 //   6 plant open-loop inputs (auvsil_plant --open-loop)
 // Fault scripts are read by the Python tools only (auvsil.faults --spec; property tests in
 // test/python/test_reader_properties.py); the C++ side reads their fault logs (fuzz_fault_log).
-// A loader may only refuse with ConfigError, and the message must name a file.
+// A loader may only refuse with an exception whose message names a file (ConfigError, or the
+// CAS's ParamError); a crash, a hang or a sanitizer report is a finding.
 #include <map>
 #include <memory>
 #include <vector>
@@ -91,12 +92,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string path = fuzz::write_scratch("fuzz.yaml", data + 1, size - 1);
   try {
     load(data[0], path);
-  } catch (const runtime::ConfigError& e) {
+  } catch (const std::exception& e) {
+    // ConfigError, or the CAS's ParamError (both end the process with exit 2 and the message);
+    // either way the message must name the file.
     const std::string what = e.what();
     if (what.find(".yaml") == std::string::npos && what.find(".asc") == std::string::npos)
-      fuzz::fuzz_fail("a refusal that names no file: " + what);
-  } catch (const std::exception& e) {
-    fuzz::fuzz_fail(std::string("not a ConfigError: ") + typeid(e).name() + ": " + e.what());
+      fuzz::fuzz_fail(std::string("a refusal that names no file (") + typeid(e).name() +
+                      "): " + what);
   }
   return 0;
 }

@@ -1,9 +1,11 @@
 // World model: surfaces, exact ray casting (thesis 4.4, tighter), least distance.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <functional>
 #include <random>
+#include <sstream>
 
 #include "auvsil/runtime/errors.hpp"
 #include "auvsil/world/world.hpp"
@@ -468,4 +470,24 @@ TEST(World, LeastDistanceHintDoesNotChangeTheResult) {
       near = plain.closest_ned;
     }
   }
+}
+
+// Found by fuzzing (test/fuzz/crashes/asc): a point far above the bottom of a grid of fine
+// cells. The nearest surface is straight below, thousands of metres down, and the search square
+// of that half-size outside the grid held billions of patches (tens of seconds per query, at
+// every plant tick). The search now stops at its limit (500 m): answers within the limit are
+// as they were, and beyond it straight below stays the answer.
+TEST(WorldDistance, AFarBottomUnderAFineGridIsFoundWithoutSweepingTheOutside) {
+  std::istringstream text(
+      "ncols 3\nnrows 2\nxllcenter 0\nyllcenter 0\ncellsize 0.5\nNODATA_value -9999\n"
+      "-11000 -11000 -11000\n-11000 -11000 -11000\n");
+  const World w(auvsil::world::parse_asc(text, "deep.asc"));
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto d = w.least_distance(Vector3d(0.5, 0.5, 10.0));
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 0.5);
+  EXPECT_NEAR(d.distance_m, 10990.0, 1e-6);
+  EXPECT_EQ(d.kind, HitKind::kBottom);
+  // Within the limit nothing changed: 400 m above the bottom, the nearest point straight below.
+  const auto near = w.least_distance(Vector3d(0.5, 0.5, 10600.0));
+  EXPECT_NEAR(near.distance_m, 400.0, 1e-6);
 }

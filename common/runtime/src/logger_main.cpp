@@ -136,7 +136,15 @@ int main(int argc, char** argv) {
   logger.log = &log;
   logger.control = &control;
   logger.name = arg_text(args, "name", "logger");
-  lcm::Subscription* sub = bus.subscribe(".*", &Logger::on_message, &logger);
+  // A plain function with a context pointer, not LCM's member-function subscribe: GCC's
+  // -fsanitize=vptr miscompiles the pointer-to-member call in that one of LCM's header
+  // templates (docs/fuzzing.md "UBSan vptr").
+  lcm::Subscription* sub = bus.subscribeFunction(
+      ".*",
+      +[](const lcm::ReceiveBuffer* rbuf, const std::string& channel, Logger* l) {
+        l->on_message(rbuf, channel);
+      },
+      &logger);
   sub->setQueueCapacity(1 << 30);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);

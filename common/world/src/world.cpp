@@ -195,8 +195,10 @@ class Heightfield {
         skip_j = hj;
       }
     }
-    // Every patch outside the square of half-size nb.d is farther than nb.d.
-    const double r = nb.d * inv_h_;
+    // Every patch outside the square of half-size nb.d is farther than nb.d; none farther
+    // than max_search_m is searched (straight below stays the answer then), so a point far
+    // above a deep hole in a fine grid does not sweep millions of patches.
+    const double r = std::min(nb.d, max_search_m) * inv_h_;
     const int i_lo = ifloor((x - r)), i_hi = ifloor((x + r));
     const int j_lo = ifloor((y - r)), j_hi = ifloor((y + r));
     // Patches in the lattice: best first over the min/max pyramid.
