@@ -1,5 +1,6 @@
 # Generates the C++, Python and Java bindings of every lcmtypes/*.lcm with lcm-gen.
-#   C++   -> <build>/lcmtypes/cpp/auvsil/*.hpp   (target auvsil_lcmtypes, header-only)
+#   C++   -> <build>/lcmtypes/cpp/auvsil/*.hpp   (target auvsil_lcmtypes, header-only; string
+#            lengths <= 0 refused by the decoders: harden_cpp.cmake)
 #   Python-> <source>/build/python/auvsil/*.py   (one place for every preset; tools/auvsil finds it)
 #   Java  -> <build>/lcmtypes/auvsil_lcmtypes.jar (for lcm-spy)
 file(GLOB AUVSIL_LCM_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.lcm)
@@ -21,7 +22,8 @@ endforeach()
 add_custom_command(
   OUTPUT ${_cpp_out}
   COMMAND lcm-gen --cpp --cpp-std c++11 --cpp-hpath ${_cpp_dir} ${AUVSIL_LCM_FILES}
-  DEPENDS ${AUVSIL_LCM_FILES}
+  COMMAND ${CMAKE_COMMAND} -DDIR=${_cpp_dir}/auvsil -P ${CMAKE_CURRENT_SOURCE_DIR}/harden_cpp.cmake
+  DEPENDS ${AUVSIL_LCM_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/harden_cpp.cmake
   COMMENT "lcm-gen: C++ types")
 add_custom_command(
   OUTPUT ${_py_out}

@@ -192,8 +192,12 @@ CasParams load_params(const std::string& cas_yaml_path, const std::string& scena
   } catch (const YAML::Exception& e) {
     throw ParamError(cas_yaml_path + ": cannot read: " + e.what());
   }
-  // cas.yaml holds the parameters at top level or under a `cas:` key.
-  apply_yaml(root["cas"] ? root["cas"] : root, cas_yaml_path, p);
+  // cas.yaml holds the parameters at top level or under a `cas:` key. A document that is not
+  // a map (a scalar, a list) is refused here: yaml-cpp's operator[] would throw on it without
+  // naming the file.
+  if (!root.IsMap() && !root.IsNull())
+    throw ParamError(cas_yaml_path + ": not a map of CAS parameters");
+  apply_yaml(root.IsMap() && root["cas"] ? root["cas"] : root, cas_yaml_path, p);
   if (!scenario_path.empty()) {
     YAML::Node sc;
     try {
@@ -201,6 +205,7 @@ CasParams load_params(const std::string& cas_yaml_path, const std::string& scena
     } catch (const YAML::Exception& e) {
       throw ParamError(scenario_path + ": cannot read: " + e.what());
     }
+    if (!sc.IsMap()) throw ParamError(scenario_path + ": a scenario must be a map");
     if (sc["cas"]) apply_yaml(sc["cas"], scenario_path + " (cas block)", p);
   }
   return p;

@@ -70,6 +70,10 @@ Autopilot::Autopilot(const AutopilotConfig& cfg, const VehicleAutopilotParams& v
     throw std::invalid_argument("autopilot: pitch limit must be in (0, 80 deg]");
   if (!(cfg_.min_schedule_speed_mps > 0.0))
     throw std::invalid_argument("autopilot: min_schedule_speed_mps must be > 0");
+  if (!(cfg_.max_schedule_speed_mps > cfg_.min_schedule_speed_mps) ||
+      !std::isfinite(cfg_.max_schedule_speed_mps))
+    throw std::invalid_argument(
+        "autopilot: max_schedule_speed_mps must be > min_schedule_speed_mps");
   if (!(cfg_.rudder_r > 0.0) || !(cfg_.fl_roll_r > 0.0))
     throw std::invalid_argument("autopilot: R weights must be > 0");
   // 5.3: torque LQ on eq. 5.1.11.
@@ -209,9 +213,14 @@ ActuatorDemand Autopilot::step(const NavState& s, const AttitudeRef& ref_in, dou
   prev_v_ = s.v_mps;
   prev_wterm_ = wterm;
 
-  const double u_sched = cfg_.schedule_fins_with_speed
-                             ? std::max(std::abs(s.u_mps), cfg_.min_schedule_speed_mps)
-                             : veh_.u0_mps;
+  // The speed the fin gains are scheduled on stays inside the envelope the fins work in: a
+  // speed estimate far out of it (a diverged navigation, a damaged message) made the fin moment
+  // matrix infinite, and the allocation threw.
+  const double u_abs = std::isfinite(s.u_mps) ? std::abs(s.u_mps) : veh_.u0_mps;
+  const double u_sched =
+      cfg_.schedule_fins_with_speed
+          ? std::clamp(u_abs, cfg_.min_schedule_speed_mps, cfg_.max_schedule_speed_mps)
+          : veh_.u0_mps;
   std::array<double, 4> fins{};
   if (cfg_.kind == AutopilotKind::kLqRudder) {
     // eq. 5.2.3

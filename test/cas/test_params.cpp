@@ -57,5 +57,23 @@ TEST(CasParamsYaml, BadValuesNameFileKeyAndRange) {
   EXPECT_THROW(load_params("/nonexistent/cas.yaml", ""), ParamError);
 }
 
+// Found by fuzzing (test/fuzz/crashes/yaml): a cas.yaml or scenario that is one scalar (or a
+// list) made yaml-cpp's operator[] throw BadSubscript, whose message names no file.
+TEST(CasParamsYaml, ADocumentThatIsNotAMapIsRefusedByFile) {
+  const std::string good = write_tmp("cas_ok.yaml", "enabled: true\n");
+  for (const char* text : {"b Rugged terrain avoidance\n", "[1, 2, 3]\n", "just words\n"}) {
+    const std::string path = write_tmp("cas_scalar.yaml", text);
+    for (const auto& [cas, scenario] : {std::pair{path, std::string()}, std::pair{good, path}}) {
+      try {
+        load_params(cas, scenario);
+        FAIL() << text;
+      } catch (const ParamError& e) {
+        EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+      }
+    }
+  }
+  EXPECT_TRUE(load_params(good, "").enabled);
+}
+
 }  // namespace
 }  // namespace auvsil::cas

@@ -733,3 +733,30 @@ TEST(BottomFollower, ADropoutKeepsTheNoReturnDiveLimit) {
   bf.measure(echo, s);
   EXPECT_FALSE(bf.no_return());
 }
+
+// Found by fuzzing (test/fuzz/crashes/messages): an absurd but finite vehicle state on
+// STATE_TRUTH went through the navigation sensors into the aided navigation, and the fin
+// gains scheduled on u = -2e169 m/s made the fin moment matrix infinite: the allocation threw
+// and gnc's step failed. The scheduling speed now stays in [min, max]_schedule_speed_mps.
+TEST(Autopilot, AnAbsurdSpeedEstimateNeverBreaksTheAllocation) {
+  for (auto kind : {AutopilotKind::kLqRudder, AutopilotKind::kLqTorqueAlloc,
+                    AutopilotKind::kLqIntegralRoll, AutopilotKind::kFeedbackLinearization}) {
+    for (double u : {-2.1451218465358022e+169, 1e300, std::nan(""), 0.0}) {
+      Autopilot ap(ap_config(kind), vehicle());
+      NavState s;
+      s.u_mps = u;
+      s.v_mps = 1955225370.0;
+      s.w_mps = 6.4e288;
+      s.roll_rad = 2.2e256;
+      s.yaw_rad = 1.4e161;
+      s.r_radps = 4.3e-4;
+      AttitudeRef ref;
+      ActuatorDemand d;
+      ASSERT_NO_THROW(d = ap.step(s, ref, 0.02)) << to_string(kind) << " u=" << u;
+      for (double f : d.fin_rad) {
+        EXPECT_TRUE(std::isfinite(f)) << to_string(kind);
+        EXPECT_LE(std::abs(f), vehicle().fin_max_rad + 1e-12) << to_string(kind);
+      }
+    }
+  }
+}

@@ -1,5 +1,6 @@
 // Unit tests of the node runtime's pieces: rates, stamps, bus URLs, options,
 // input buffering, config getters.
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 
@@ -103,7 +104,7 @@ TEST(Decode, DamagedLengthsAreRefusedWithoutThrowing) {
   EXPECT_EQ(out.reason, "mission complete");
   // The reason's length field follows hash, utime, tick, tick_period_us, mode and command.
   const size_t at = 8 + 8 + 8 + 8 + 1 + 1;
-  for (int32_t len : {-1, -1000, 0, 0x7fffffff, 1 << 30}) {
+  for (int32_t len : {-1, -1000, 0, 0x7fffffff, 1 << 30, INT32_MIN}) {
     auto bad = good;
     put_be32(bad, at, len);
     bool ok = true;
@@ -119,11 +120,19 @@ TEST(Decode, DamagedLengthsAreRefusedWithoutThrowing) {
   auvsil::test_value_t v{};
   const auto other = encoded(v);
   EXPECT_FALSE(safe_decode(other.data(), static_cast<int>(other.size()), out));
-  // lcm-gen's decoders throw on a string length of 0 or below and on a negative length of a
-  // primitive array (sonar_image_t.data): safe_decode turns both into a refusal.
-  auto zero = good;
-  put_be32(zero, at, 0);
-  EXPECT_ANY_THROW(out.decode(zero.data(), 0, static_cast<int>(zero.size())));
+  // lcm-gen's string decoders assign length - 1 characters after checking the length only
+  // against the bytes left: a length of 0 or below threw, and INT32_MIN overflowed (undefined
+  // behaviour, found by fuzzing). The build hardens them (lcmtypes/harden_cpp.cmake): such a
+  // length is a malformed message, -1, without an exception.
+  for (int32_t len : {0, -1, INT32_MIN}) {
+    auto zero = good;
+    put_be32(zero, at, len);
+    int rc = 0;
+    EXPECT_NO_THROW(rc = out.decode(zero.data(), 0, static_cast<int>(zero.size()))) << len;
+    EXPECT_EQ(rc, -1) << len;
+  }
+  // A negative length of a primitive array (sonar_image_t.data) still throws in lcm-gen's
+  // decoder: safe_decode turns it into a refusal.
   auvsil::sonar_image_t image{};
   image.encoding = "png";
   image.data.assign(10, 7);

@@ -48,6 +48,8 @@ struct AutopilotConfig {
   bool euler_rate_derivative = true;  // D part from Euler rates (true) or body rates
   bool schedule_fins_with_speed = true;  // allocation uses B_l u^2 at the measured u
   double min_schedule_speed_mps = 0.5;
+  // [m/s] upper end of the scheduling speed (HUGIN 1000 class: 3 m/s top speed)
+  double max_schedule_speed_mps = 6.0;
   double pitch_limit_rad = 60.0 * 3.14159265358979323846 / 180.0;
   double yaw_error_limit_rad = 3.14159265358979323846;  // |psi - psi_d| used by the LQ
   double propeller_rps_per_mps = 2.65 / 2.05;  // surge speed -> propeller rate (thesis 3.3)
