@@ -550,6 +550,11 @@ CASES = [
      ["f.lcmlog: event 1 on FAULTS is not a fault_t"]),
     ("fault-log-cut-mid-event", fault_log_case, {"raw": lambda r: r[:-9]}, 2,
      ["f.lcmlog: not a whole LCM event from byte 103 on (94 bytes after 1 whole events)"]),
+    # found by fuzzing: liblcm allocates what a header claims (here 1.5 GB) before reading
+    ("fault-log-huge-event-length", fault_log_case,
+     {"raw": lambda r: r[:24] + struct.pack(">I", 0x5D00005A) + r[28:]}, 2,
+     ["f.lcmlog: not a whole LCM event from byte 0 on",
+      "(the event claims 1560281178 data bytes)"]),
     ("fault-log-junk-inside", fault_log_case, {"raw": _junk_before_second}, 2,
      ["f.lcmlog: not a whole LCM event from byte"]),
     ("fault-log-cut-via-sil", fault_log_case, {"raw": lambda r: r[:-9], "via": "sil"}, 2,

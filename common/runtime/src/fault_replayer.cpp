@@ -3,8 +3,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <vector>
 
 #include "auvsil/faults/faults.hpp"
 #include "auvsil/runtime/cli.hpp"
@@ -37,8 +41,45 @@ std::string fault_refusal(const fault_t& m) {
   return faults::check(fault_from_message(m));
 }
 
+namespace {
+uint32_t be32(const std::vector<uint8_t>& b, size_t at) {
+  return (uint32_t{b[at]} << 24) | (uint32_t{b[at + 1]} << 16) | (uint32_t{b[at + 2]} << 8) |
+         uint32_t{b[at + 3]};
+}
+
+// liblcm allocates whatever length an event header claims before reading the event (up to
+// 4 GiB for a damaged header), so every header is checked against the file first.
+void check_event_headers(const std::string& path) {
+  constexpr std::uintmax_t kMaxBytes = 64u << 20;  // thousands of faults take kilobytes
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (!ec && size > kMaxBytes)
+    throw ConfigError(path + ": " + std::to_string(size) +
+                      " bytes: too big for a fault log (at most 64 MiB)");
+  std::ifstream in(path, std::ios::binary);
+  const std::vector<uint8_t> b{std::istreambuf_iterator<char>(in), {}};
+  size_t pos = 0;
+  for (int64_t whole = 0; pos < b.size(); ++whole) {
+    const auto refuse = [&](const std::string& why) {
+      throw ConfigError(path + ": not a whole LCM event from byte " + std::to_string(pos) +
+                        " on (" + std::to_string(b.size() - pos) + " bytes after " +
+                        std::to_string(whole) + " whole events): a fault log cut short or " +
+                        "damaged (" + why + ")");
+    };
+    if (b.size() - pos < 28 || be32(b, pos) != 0xEDA1DA01u) refuse("no event header");
+    const uint32_t channel_len = be32(b, pos + 20), data_len = be32(b, pos + 24);
+    if (channel_len == 0 || channel_len > 255)
+      refuse("a channel name of " + std::to_string(channel_len) + " bytes");
+    if (uint64_t{channel_len} + data_len > b.size() - pos - 28)
+      refuse("the event claims " + std::to_string(data_len) + " data bytes");
+    pos += 28 + channel_len + data_len;
+  }
+}
+}  // namespace
+
 std::vector<fault_t> read_fault_log(const std::string& path) {
   require_readable_file(path, "fault log");
+  check_event_headers(path);
   lcm::LogFile log(path, "r");
   if (!log.good()) throw ConfigError(path + ": cannot read the fault log");
   std::vector<fault_t> out;
