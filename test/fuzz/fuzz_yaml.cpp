@@ -1,9 +1,11 @@
 // Fuzz target: every YAML loader of the C++ side. The first byte chooses the loader, the rest
 // is the file:
-//   0 vehicle (config/vehicle/*.yaml: plant::parse_vehicle and parse_node_settings)
-//   1 sonar (config/sensors/sonar.yaml)      2 navigation sensors (config/sensors/navigation.yaml)
-//   3 gnc (config/gnc/gnc.yaml)              4 cas (config/cas/cas.yaml)
-//   5 scenario (config/scenarios/*.yaml), then every node configured on it as auvsil_host does
+//   0 vehicle (config/vehicle/*.yaml, config/gnc/design_model.yaml: vehicle::parse_vehicle,
+//     then the design-model loader)
+//   1 sonar (config/sensors/sonar.yaml, also the mounts loader)   2 navigation sensors
+//   (config/sensors/navigation.yaml) 3 gnc (config/gnc/gnc.yaml)              4 cas
+//   (config/cas/cas.yaml) 5 scenario (config/scenarios/*.yaml), then every node configured on it as
+//   auvsil_host does
 //     (grids from config/scenarios/terrain, the per-process override blocks, the waypoint checks)
 //   6 plant open-loop inputs (auvsil_plant --open-loop)
 // Fault scripts are read by the Python tools only (auvsil.faults --spec; property tests in
@@ -20,13 +22,14 @@
 #include "auvsil/gnc/gnc_config.hpp"
 #include "auvsil/gnc/gnc_node.hpp"
 #include "auvsil/plant/open_loop.hpp"
-#include "auvsil/plant/params.hpp"
 #include "auvsil/plant/plant_node.hpp"
 #include "auvsil/runtime/errors.hpp"
-#include "auvsil/sensors/nav_sensors_config.hpp"
 #include "auvsil/sensors/nav_sensors_node.hpp"
 #include "auvsil/sensors/sonar_config.hpp"
 #include "auvsil/sensors/sonar_node.hpp"
+#include "auvsil/vehicle/nav_sensors_config.hpp"
+#include "auvsil/vehicle/params_yaml.hpp"
+#include "auvsil/vehicle/sonar_mounts.hpp"
 #include "fuzz_common.hpp"
 
 namespace {
@@ -52,15 +55,16 @@ void load(uint8_t which, const std::string& path) {
   switch (which % 7) {
     case 0: {
       const config::Node root = config::Node::load_file(path);
-      (void)plant::parse_vehicle(root);
-      (void)plant::parse_node_settings(root);
+      (void)vehicle::parse_vehicle(root);
+      (void)vehicle::load_design_model(path);
       break;
     }
     case 1:
       (void)sensors::load_sonar_config(path);
+      (void)vehicle::load_sonar_mounts(path);
       break;
     case 2:
-      (void)sensors::load_nav_sensor_spec(path);
+      (void)vehicle::load_nav_sensor_spec(path);
       break;
     case 3:
       (void)gnc::load_gnc_config(path);
