@@ -92,7 +92,20 @@ class PlantNode : public runtime::NodeBase {
     }
     const config::Node file = config::Node::load_file(vehicle);
     const config::Node merged(config::merge_yaml(file.yaml(), over), vehicle);
-    params_ = vehicle::parse_vehicle(merged);
+    const VehicleParams nominal = vehicle::parse_vehicle(merged);
+    params_ = nominal;
+    if (sc && sc->model_error) {
+      // The truth departs from the nominal vehicle gnc designs on (docs/design.md).
+      params_ =
+          vehicle::with_model_error(nominal, sc->model_error->fraction, sc->model_error->seed);
+      std::fprintf(stderr,
+                   "plant: model error up to %.0f %% (seed %llu): mass x%.3f, N_ur x%.3f, "
+                   "Y_du2 x%.3f\n",
+                   100.0 * sc->model_error->fraction,
+                   static_cast<unsigned long long>(sc->model_error->seed),
+                   params_.mass_kg / nominal.mass_kg, params_.N_ur / nominal.N_ur,
+                   params_.Y_du2 / nominal.Y_du2);
+    }
     settings_ = parse_node_settings(merged);
 
     PlantState s = make_state({0, 0, 20}, 0, 0, 0, Vector6d::Zero());

@@ -4,6 +4,9 @@
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <utility>
+
+#include <Eigen/Eigenvalues>
 
 #include "auvsil/config/yaml.hpp"
 #include "auvsil/plant/open_loop.hpp"
@@ -99,4 +102,43 @@ TEST(PlantOpenLoop, RejectsBadInputs) {
             std::string::npos);
   EXPECT_NE(err("{steps: [{t_s: 0, fins_deg: [0,0,.nan,0], propeller_rps: 1}]}").find("fins_deg"),
             std::string::npos);
+}
+
+TEST(ModelError, SeededBoundedFactorsThatKeepTheTrimAndAValidMassMatrix) {
+  const VehicleParams p = load_vehicle(kVehicle);
+  const VehicleParams same = with_model_error(p, 0.0, 7);
+  EXPECT_EQ(same.N_ur, p.N_ur);
+  EXPECT_EQ(same.mass_kg, p.mass_kg);
+  const VehicleParams a = with_model_error(p, 0.2, 7), b = with_model_error(p, 0.2, 7);
+  const VehicleParams c = with_model_error(p, 0.2, 8);
+  EXPECT_EQ(a.N_ur, b.N_ur);  // the same seed, the same vehicle
+  EXPECT_NE(a.N_ur, c.N_ur);
+  int changed = 0;
+  for (const auto& [x, x0] : {std::pair{a.mass_kg, p.mass_kg},
+                              {a.X_udot, p.X_udot},
+                              {a.N_rdot, p.N_rdot},
+                              {a.Y_uv, p.Y_uv},
+                              {a.N_ur, p.N_ur},
+                              {a.M_uq, p.M_uq},
+                              {a.K_up, p.K_up},
+                              {a.N_rabsr, p.N_rabsr},
+                              {a.Y_du2, p.Y_du2},
+                              {a.Z_du2, p.Z_du2}}) {
+    EXPECT_GE(x / x0, 0.8 - 1e-12);
+    EXPECT_LE(x / x0, 1.2 + 1e-12);
+    changed += x != x0;
+  }
+  EXPECT_EQ(changed, 10);
+  // Weight and buoyancy scale together (the vehicle is trimmed as before) and the inertia
+  // with the mass; the geometry and the propeller are untouched.
+  EXPECT_NEAR(a.buoyancy_n / a.weight_n, p.buoyancy_n / p.weight_n, 1e-12);
+  EXPECT_NEAR(a.inertia_kgm2(2, 2) / p.inertia_kgm2(2, 2), a.mass_kg / p.mass_kg, 1e-12);
+  EXPECT_EQ(a.T_nn, p.T_nn);
+  EXPECT_EQ(a.r_g_m, p.r_g_m);
+  // Over many seeds the mass matrix stays symmetric positive definite.
+  for (uint64_t s = 0; s < 200; ++s) {
+    const Matrix6d M = with_model_error(p, 0.2, s).mass_matrix();
+    EXPECT_LT((M - M.transpose()).norm(), 1e-9);
+    EXPECT_GT(Eigen::SelfAdjointEigenSolver<Matrix6d>(M).eigenvalues().minCoeff(), 0.0) << s;
+  }
 }

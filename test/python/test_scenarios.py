@@ -178,3 +178,17 @@ def test_waypoint_inside_the_obstacle_is_skipped_and_the_mission_goes_on():
     g = log["GUIDANCE"]
     first = np.flatnonzero(g.waypoint_index == 1)[0]
     assert g.distance_to_waypoint_m[first - 1] > 50.0
+
+
+THESIS = ["rugged_terrain", "rugged_islet", "extreme_terrain", "vertical_obstacle", "level_ice",
+          "varying_ice", "waypoint_in_obstacle"]
+
+
+@pytest.mark.parametrize("scenario", THESIS)
+def test_thesis_scenarios_pass_with_the_plant_off_the_design_model(scenario):
+    # The plant's mass and inertia, added mass, damping and fin lift each off by up to 20 %
+    # (seeded) while gnc and the CAS keep designing on the nominal model.
+    path = variant(scenario, "model_error", model_error={"fraction": 0.2, "seed": 11})
+    out, m, _ = run(path, "--host", "--no-plots")
+    assert_safe_and_complete(m)
+    assert "model error up to 20 %" in (out / "logs" / "host.log").read_text()

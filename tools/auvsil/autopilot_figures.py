@@ -189,18 +189,20 @@ CASES = {
 }
 
 
-def run_cases(out: Path, config_dir: Path | None) -> list[Run]:
-    """Each case of CASES through the host; returns the runs, named by case."""
+def run_cases(out: Path, config_dir: Path | None, keys: dict | None = None) -> list[Run]:
+    """Each case of CASES through the host (with scenario `keys` added, e.g. a model_error);
+    returns the runs, named by case."""
     import yaml
 
     src = REPO_ROOT / "config" / "scenarios" / "autopilot_step.yaml"
     doc = yaml.safe_load(src.read_text())
     doc["terrain"] = {k: str((src.parent / v).resolve()) for k, v in doc["terrain"].items()}
     env = {**os.environ, **({"AUVSIL_CONFIG_DIR": str(config_dir)} if config_dir else {})}
+    out.mkdir(parents=True, exist_ok=True)
     runs = []
     for name, (kind, priority) in CASES.items():
         scenario = out / f"autopilot_step_{name}.yaml"
-        scenario.write_text(yaml.safe_dump({**doc, "autopilot": kind,
+        scenario.write_text(yaml.safe_dump({**doc, **(keys or {}), "autopilot": kind,
                                             "autopilot_priority": priority}, sort_keys=False))
         folder = out / f"run_{name}"
         cmd = [str(REPO_ROOT / "tools" / "sil.sh"), "run", str(scenario), "--host", "--no-cas",
@@ -231,6 +233,22 @@ def table_markdown(ms: list[Metrics]) -> str:
             f"{f(m.pitch_rise_s)} | {f(m.yaw_rise_s)} | {f(m.pitch_settling_s)} | "
             f"{f(m.yaw_settling_s)} |"
         )
+    return "\n".join(lines) + "\n"
+
+
+def model_error_markdown(nominal: list[Metrics], perturbed: dict[int, list[Metrics]],
+                         fraction: float) -> str:
+    """Thesis 5.5.1's comparison: steady roll of each autopilot on the nominal plant and on
+    plants off the design model (each seed one plant)."""
+    seeds = sorted(perturbed)
+    lines = [f"| autopilot | steady roll, nominal [rad] | steady roll, plant +-{fraction:.0%} "
+             f"off (mean over {len(seeds)} seeds) [rad] | worst seed [rad] | worst steady "
+             "pitch error [rad] |", "|---|---|---|---|---|"]
+    for i, m in enumerate(nominal):
+        rolls = [perturbed[s][i].steady_roll_rad for s in seeds]
+        pitch = max(perturbed[s][i].steady_pitch_error_rad for s in seeds)
+        lines.append(f"| {m.name} | {m.steady_roll_rad:.6f} | {np.mean(rolls):.6f} | "
+                     f"{max(rolls):.6f} | {pitch:.4f} |")
     return "\n".join(lines) + "\n"
 
 
@@ -268,6 +286,11 @@ def main(argv=None) -> int:
     ap.add_argument("--config-dir", type=Path, help="config folder for the runs (default: the "
                     "repo's config; sets AUVSIL_CONFIG_DIR)")
     ap.add_argument("--out", type=Path, default=Path("autopilot_figures"))
+    ap.add_argument("--model-error", type=float, metavar="F",
+                    help="also run every case on plants off the design model by up to F (e.g. "
+                    "0.2), one per seed, and write autopilot_model_error.md (thesis 5.5.1)")
+    ap.add_argument("--error-seeds", type=int, default=5, metavar="N",
+                    help="plants (seeds 1..N) for --model-error (default 5)")
     a = ap.parse_args(argv)
     try:
         a.out.mkdir(parents=True, exist_ok=True)
@@ -289,6 +312,23 @@ def main(argv=None) -> int:
         print(f"autopilot_figures: {e}", file=sys.stderr)
         return 1
     md = table_markdown(ms)
+    if a.model_error:
+        if a.log or a.csv_dir:
+            print("autopilot_figures: --model-error runs the cases itself (no --log/--csv-dir)",
+                  file=sys.stderr)
+            return 2
+        try:
+            perturbed = {}
+            for seed in range(1, a.error_seeds + 1):
+                keys = {"model_error": {"fraction": a.model_error, "seed": seed}}
+                runs_s = run_cases(a.out / f"model_error_{seed}", a.config_dir, keys)
+                perturbed[seed] = [metrics(r) for r in runs_s]
+        except FigureError as e:
+            print(f"autopilot_figures: {e}", file=sys.stderr)
+            return 1
+        me = model_error_markdown(ms, perturbed, a.model_error)
+        (a.out / "autopilot_model_error.md").write_text(me)
+        md += "\n" + me
     (a.out / "autopilot_table.md").write_text(md)
     (a.out / "autopilot_table.json").write_text(json.dumps([asdict(m) for m in ms], indent=2))
     print(md, end="")

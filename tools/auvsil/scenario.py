@@ -22,8 +22,8 @@ from .grid import read_asc
 
 _TOP_KEYS = {"name", "description", "terrain", "start", "waypoints", "cas", "current",
              "max_time_s", "seed", "autopilot", "autopilot_priority", "reference_steps",
-             "sensor_profile", "navigation", "plant", "design_model", "sonar", "gnc", "nav",
-             "nav_sensors", "faults", "origin"}
+             "sensor_profile", "navigation", "plant", "design_model", "model_error", "sonar",
+             "gnc", "nav", "nav_sensors", "faults", "origin"}
 NAVIGATION_MODES = ("ideal", "ains")  # docs/navigation.md
 AUTOPILOTS = ("lq_rudder", "lq_torque_alloc", "lq_integral_roll", "feedback_linearization")
 PRIORITIES = ("roll", "pitch_yaw")
@@ -126,6 +126,8 @@ class Scenario:
     autopilot_priority: str = "roll"
     sensor_profile: str = "config"
     navigation: str | None = None  # ideal | ains; None: gnc.yaml's navigation.mode
+    # Plant model error against gnc's design model: (fraction, seed), or None.
+    model_error: tuple[float, int] | None = None
     reference_steps: list[dict] = field(default_factory=list)
     raw: dict = field(default_factory=dict)
     origin: tuple[float, float] | None = None  # (lat_deg, lon_deg) of north_m = east_m = 0
@@ -298,6 +300,14 @@ def parse_scenario(data: dict, file: Path) -> Scenario:
                           "yaw_rad": math.radians(n.number("yaw_deg", -720.0, 720.0, 0.0)),
                           "pitch_rad": math.radians(n.number("pitch_deg", -60.0, 60.0, 0.0)),
                           "roll_rad": math.radians(n.number("roll_deg", -90.0, 90.0, 0.0))})
+    model_error = None
+    if top.has("model_error"):
+        me = top.child("model_error")
+        me.only({"fraction", "seed"})
+        if not me.has("fraction"):
+            raise me.err("fraction", "missing")
+        seed = top.integer("seed", 0, 1 << 53, 1)
+        model_error = (me.number("fraction", 0.0, 0.5), me.integer("seed", 0, 1 << 53, seed))
     return Scenario(
         file=file, name=name, terrain=terrain, start=start, waypoints=wps, cas=cas,
         current_north_mps=cn, current_east_mps=ce,
@@ -308,7 +318,7 @@ def parse_scenario(data: dict, file: Path) -> Scenario:
         sensor_profile=top.choice("sensor_profile", "config", SENSOR_PROFILES),
         navigation=(top.choice("navigation", "ideal", NAVIGATION_MODES)
                     if top.has("navigation") else None),
-        reference_steps=steps, raw=copy.deepcopy(data), origin=origin)
+        reference_steps=steps, raw=copy.deepcopy(data), origin=origin, model_error=model_error)
 
 
 def _origin(top: _Node) -> tuple[float, float] | None:

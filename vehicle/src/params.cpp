@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <random>
 
 #include <Eigen/LU>
 
@@ -79,6 +80,29 @@ LinearisedRotation linearise_rotation(const VehicleParams& p, double u0) {
   L.A.bottomLeftCorner<3, 3>() = Eigen::Matrix3d::Identity();  // eq. 5.1.10
   L.B.topRows<3>() = Minv * L.fin_torque_per_rad;
   return L;
+}
+
+VehicleParams with_model_error(const VehicleParams& nominal, double fraction, uint64_t seed) {
+  VehicleParams p = nominal;
+  if (fraction <= 0.0) return p;
+  std::mt19937_64 rng(seed);
+  // Uniform in [1 - fraction, 1 + fraction] from the top 53 bits (the same on every platform).
+  const auto factor = [&] {
+    const double u = static_cast<double>(rng() >> 11) * 0x1.0p-53;
+    return 1.0 + fraction * (2.0 * u - 1.0);
+  };
+  const double m = factor();
+  p.mass_kg *= m;
+  p.inertia_kgm2 *= m;
+  p.weight_n *= m;
+  p.buoyancy_n *= m;
+  for (double* c : {&p.X_udot,  &p.Y_vdot,  &p.Z_wdot,  &p.K_pdot,  &p.M_qdot,  &p.N_rdot,
+                    &p.Y_rdot,  &p.Z_qdot,  &p.X_uabsu, &p.Y_uv,    &p.Y_ur,    &p.Z_uw,
+                    &p.Z_uq,    &p.K_up,    &p.M_uw,    &p.M_uq,    &p.N_uv,    &p.N_ur,
+                    &p.Y_vabsv, &p.Y_rabsr, &p.Z_wabsw, &p.Z_qabsq, &p.K_pabsp, &p.M_wabsw,
+                    &p.M_qabsq, &p.N_vabsv, &p.N_rabsr, &p.Y_du2,   &p.Z_du2})
+    *c *= factor();
+  return p;
 }
 
 }  // namespace auvsil::vehicle

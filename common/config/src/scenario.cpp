@@ -66,6 +66,7 @@ Scenario load_scenario(const std::string& path) {
                  "navigation",
                  "plant",
                  "design_model",
+                 "model_error",
                  "sonar",
                  "gnc",
                  "nav",
@@ -138,6 +139,14 @@ Scenario load_scenario(const std::string& path) {
   s.sensor_profile =
       top.choice_or("sensor_profile", "config", {"config", "ideal", "mild", "fls", "realistic"});
   if (top.has("navigation")) s.navigation = top.choice("navigation", {"ideal", "ains"});
+  if (top.has("model_error")) {
+    const Node me = top.child("model_error");
+    me.only_keys({"fraction", "seed"});
+    s.model_error =
+        Scenario::ModelError{me.number("fraction", 0.0, 0.5),
+                             static_cast<uint64_t>(me.integer_or(
+                                 "seed", static_cast<int64_t>(s.seed), 0, (int64_t{1} << 53)))};
+  }
   if (top.has("nav_sensors") && !top.child("nav_sensors").is_map())
     throw ConfigError(top.where("nav_sensors") +
                       ": must be a map (keys of sensors/navigation.yaml)");
@@ -204,7 +213,12 @@ std::string scenario_json(const Scenario& s) {
     << ",\n \"autopilot\": " << json_string(s.autopilot)
     << ", \"autopilot_priority\": " << json_string(s.autopilot_priority)
     << ", \"sensor_profile\": " << json_string(s.sensor_profile)
-    << ", \"navigation\": " << opt(s.navigation) << ",\n \"reference_steps\": [";
+    << ", \"navigation\": " << opt(s.navigation) << ", \"model_error\": ";
+  if (s.model_error)
+    o << "[" << json_number(s.model_error->fraction) << ", " << s.model_error->seed << "]";
+  else
+    o << "null";
+  o << ",\n \"reference_steps\": [";
   for (size_t i = 0; i < s.reference_steps.size(); ++i) {
     const ReferenceStep& r = s.reference_steps[i];
     o << (i ? ", " : "") << "[" << json_number(r.t_s) << ", " << json_number(r.yaw_rad) << ", "

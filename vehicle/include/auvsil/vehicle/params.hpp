@@ -6,6 +6,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <string>
 
 #include <Eigen/Core>
@@ -105,5 +106,11 @@ double propeller_rps_for_speed(const VehicleParams& p, double u_mps);
 double speed_for_propeller_rps(const VehicleParams& p, double n_rps);
 
 LinearisedRotation linearise_rotation(const VehicleParams& p, double u0_mps);
+
+// The vehicle with a model error: mass and inertia (one factor, the buoyancy scaled with
+// them so that the trim stays), each added-mass, damping and cross-flow coefficient and each
+// fin lift coefficient multiplied by its own factor, uniform in [1 - fraction, 1 + fraction]
+// and drawn from `seed` (the same seed, the same vehicle). fraction 0 returns `nominal`.
+VehicleParams with_model_error(const VehicleParams& nominal, double fraction, uint64_t seed);
 
 }  // namespace auvsil::vehicle

@@ -75,6 +75,14 @@ struct Scenario {
   // Navigation (docs/navigation.md): ideal (truth, the thesis's) | ains (aided inertial
   // navigation on the navigation sensors); absent = gnc.yaml's navigation.mode.
   std::optional<std::string> navigation;
+  // Model error of the plant against gnc's design model (docs/design.md "Design model"): the
+  // plant's mass and inertia, added mass, damping and fin lift each scaled by a seeded factor
+  // in [1 - fraction, 1 + fraction]; absent: the plant's file as it is.
+  struct ModelError {
+    double fraction = 0.0;
+    uint64_t seed = 1;
+  };
+  std::optional<ModelError> model_error;
   std::vector<ReferenceStep> reference_steps;
   // Optional per-process override blocks ("plant", "sonar", "gnc", "nav_sensors"); absent = empty.
   std::optional<Node> block(const std::string& process) const;
