@@ -83,3 +83,19 @@ def test_the_tool_runs_every_case_through_the_host(tmp_path):
     for name in af.CASES:
         assert by[name]["steady_pitch_error_rad"] <= 0.035
         assert (out / f"autopilot_{name}.png").stat().st_size > 10_000
+
+
+def test_model_error_table_compares_each_autopilot_over_the_seeds():
+    nominal = [af.metrics(synthetic_run("lq_rudder", roll_peak=0.0)),
+               af.metrics(synthetic_run("feedback_linearization", roll_peak=0.0))]
+    off = {s: [af.Metrics(m.name, m.peak_roll_rad, 1e-4 * s * (i + 1), 0.01 * s, 0.0,
+                          None, None, None, None) for i, m in enumerate(nominal)]
+           for s in (1, 2, 3)}
+    md = af.model_error_markdown(nominal, off, 0.2)
+    rows = [r for r in md.splitlines() if r.startswith("| lq_") or r.startswith("| feed")]
+    assert len(rows) == 2 and "+-20% off (mean over 3 seeds)" in md
+    # lq_rudder: mean of 1e-4, 2e-4, 3e-4; worst 3e-4; worst pitch error 0.03.
+    assert rows[0].split("|")[3].strip() == "0.000200"
+    assert rows[0].split("|")[4].strip() == "0.000300"
+    assert rows[0].split("|")[5].strip() == "0.0300"
+    assert rows[1].split("|")[4].strip() == "0.000600"
