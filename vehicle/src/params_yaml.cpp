@@ -17,16 +17,19 @@ double deriv(const config::Node& n, const std::string& key, int sign) {
   if (sign > 0) return n.number(key, 0.0, kBig);
   return n.number(key, -kBig, kBig);
 }
+// A file with a scenario's override block (same layout) merged over it.
+config::Node load_with_overrides(const std::string& path, const YAML::Node& overrides,
+                                 const char* block) {
+  config::Node file = config::Node::load_file(path);
+  if (!overrides.IsDefined() || overrides.IsNull()) return file;
+  if (!overrides.IsMap())
+    throw config::ConfigError(path + ": the " + block + " override block must be a map");
+  return config::Node(config::merge_yaml(file.yaml(), overrides), path);
+}
 }  // namespace
 
 VehicleParams load_vehicle(const std::string& path, const YAML::Node& overrides) {
-  config::Node file = config::Node::load_file(path);
-  if (overrides.IsDefined() && !overrides.IsNull()) {
-    if (!overrides.IsMap())
-      throw config::ConfigError(path + ": plant override block must be a map");
-    file = config::Node(config::merge_yaml(file.yaml(), overrides), path);
-  }
-  return parse_vehicle(file);
+  return parse_vehicle(load_with_overrides(path, overrides, "plant"));
 }
 
 VehicleParams parse_vehicle(const config::Node& root) {
@@ -138,12 +141,7 @@ VehicleParams parse_vehicle(const config::Node& root) {
 }
 
 DesignModel load_design_model(const std::string& path, const YAML::Node& overrides) {
-  config::Node file = config::Node::load_file(path);
-  if (overrides.IsDefined() && !overrides.IsNull()) {
-    if (!overrides.IsMap())
-      throw config::ConfigError(path + ": design_model override block must be a map");
-    file = config::Node(config::merge_yaml(file.yaml(), overrides), path);
-  }
+  const config::Node file = load_with_overrides(path, overrides, "design_model");
   DesignModel d;
   const auto point = file.child("design_point");
   point.only_keys({"surge_speed_mps"});

@@ -62,20 +62,36 @@ class CasNode : public runtime::NodeBase {
       auto it = args.find(k);
       return it == args.end() ? std::string() : it->second;
     };
+    std::string config_dir = get("config_dir");
+    if (config_dir.empty()) config_dir = config::default_config_dir();
     std::string file = get("cas-config");
-    if (file.empty()) {
-      std::string dir = get("config_dir");
-      if (dir.empty()) dir = config::default_config_dir();
-      file = (std::filesystem::path(dir) / "cas" / "cas.yaml").string();
-    }
+    if (file.empty()) file = (std::filesystem::path(config_dir) / "cas" / "cas.yaml").string();
     const std::string scenario = get("scenario");
-    if (!scenario.empty()) (void)config::load_scenario(scenario);  // validates the whole file
+    std::optional<config::Scenario> sc;
+    if (!scenario.empty()) sc = config::load_scenario(scenario);  // validates the whole file
+    const auto block = [&](const char* name) {
+      YAML::Node over;
+      if (sc) {
+        if (auto b = sc->block(name)) over = b->yaml();
+      }
+      return over;
+    };
     try {
       cas::CasParams p = cas::load_params(file, scenario);
       // The FLS mount point and beam width are the sonar emulator's own figures
       // (config/sensors/sonar.yaml and the scenario's sonar block), so the geometry matches.
-      set_fls_mount(file, scenario, p);
-      set_yaw_model(file, scenario, p);
+      const vehicle::SonarMounts m =
+          vehicle::load_sonar_mounts(config_dir + "/sensors/sonar.yaml", block("sonar"));
+      for (int i = 0; i < 3; ++i) p.fls_mount_body_m[i] = m.fls_body_m[i];
+      p.fls_beam_across_rad = m.fls_beam_across_rad;
+      // The edge follower's yaw model (law 10.3.1 designed as 7.1.2-7.1.7 with yaw) comes from
+      // gnc's design model, the one model the controllers are designed on (linearised at its
+      // design point, thesis 5.1): J = I_z - N_rdot, damping -N_ur |u0|.
+      const vehicle::DesignModel d =
+          vehicle::load_design_model(vehicle::design_model_path(config_dir), block("design_model"));
+      const vehicle::LinearisedRotation lin = vehicle::linearise_rotation(d.params, d.u0_mps);
+      p.yaw_inertia_kgm2 = lin.mass(2, 2);
+      p.yaw_damping_nms = lin.damping(2, 2);
       p.validate();
       if (get("disable") == "true") p.enabled = false;
       cas_ = std::make_unique<cas::CollisionAvoidance>(p);
@@ -149,37 +165,6 @@ class CasNode : public runtime::NodeBase {
   }
 
  private:
-  // The edge follower's yaw model (law 10.3.1 designed as 7.1.2-7.1.7 with yaw) comes from
-  // gnc's design model, the one model the controllers are designed on (linearised at its
-  // design point, thesis 5.1): J = I_z - N_rdot, damping -N_ur |u0|.
-  static void set_yaw_model(const std::string& cas_yaml, const std::string& scenario,
-                            cas::CasParams& p) {
-    const std::string config_dir =
-        std::filesystem::path(cas_yaml).parent_path().parent_path().string();
-    YAML::Node over;
-    if (!scenario.empty()) {
-      if (auto b = config::load_scenario(scenario).block("design_model")) over = b->yaml();
-    }
-    const vehicle::DesignModel d =
-        vehicle::load_design_model(vehicle::design_model_path(config_dir), over);
-    const vehicle::LinearisedRotation lin = vehicle::linearise_rotation(d.params, d.u0_mps);
-    p.yaw_inertia_kgm2 = lin.mass(2, 2);
-    p.yaw_damping_nms = lin.damping(2, 2);
-  }
-
-  static void set_fls_mount(const std::string& cas_yaml, const std::string& scenario,
-                            cas::CasParams& p) {
-    const std::string config_dir =
-        std::filesystem::path(cas_yaml).parent_path().parent_path().string();
-    YAML::Node over;
-    if (!scenario.empty()) {
-      if (auto b = config::load_scenario(scenario).block("sonar")) over = b->yaml();
-    }
-    const vehicle::SonarMounts m =
-        vehicle::load_sonar_mounts(config_dir + "/sensors/sonar.yaml", over);
-    for (int i = 0; i < 3; ++i) p.fls_mount_body_m[i] = m.fls_body_m[i];
-    p.fls_beam_across_rad = m.fls_beam_across_rad;
-  }
   static cas::VehicleState bad_state() {
     cas::VehicleState s;
     s.north_m = std::numeric_limits<double>::quiet_NaN();
