@@ -15,18 +15,20 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import random
 import subprocess
 import sys
 import time
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from auvsil import bus  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 BIN = Path(os.environ.get("AUVSIL_BUILD_DIR", ROOT / "build" / "release")) / "bin"
 
 
 def fresh_url() -> str:
-    return f"udpm://239.255.76.{random.randint(1, 254)}:{2 * random.randint(10000, 32000)}?ttl=0"
+    return bus.fresh_url()
 
 
 def control_of(url: str) -> str:

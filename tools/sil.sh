@@ -70,8 +70,9 @@ ensure_built() {
 }
 
 new_url() {
-  # even port: port + 1 carries the lockstep control channels (SIM_JOIN, SIM_ACK)
-  echo "udpm://239.255.76.$((RANDOM % 254 + 1)):$(((RANDOM % 20000 + 10000) * 2))?ttl=0"
+  # even port: port + 1 carries the lockstep control channels (SIM_JOIN, SIM_ACK); both
+  # below the ephemeral range, where no process's LCM sender can hold them (auvsil.bus)
+  "$PY" -m auvsil.bus fresh
 }
 
 # Reads name, max_time_s, cas.enabled or geographic (lat/lon positions) from a scenario
@@ -307,6 +308,11 @@ cmd_run() {
     fi
   fi
   trap - INT TERM
+  if [[ ! -s $out/clock.json && -f $out/logs/clock.log ]]; then
+    # the clock master writes a summary even for a failed start: none means it died
+    echo "sil.sh: the clock master left no summary; the end of $out/logs/clock.log:" >&2
+    tail -n 5 "$out/logs/clock.log" >&2
+  fi
   status_json=$(cat "$out/clock.json" 2>/dev/null || echo '{"status": "failed", "reason": "no summary"}')
   # Wall time of the run itself (tick 0 to the stop) from the clock master's summary;
   # the launcher's own span (with start-up) if there is none.

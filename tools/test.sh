@@ -36,10 +36,6 @@ if [[ $PRESET == asan ]]; then
     test/python/test_flight_code_inputs.py test/python/test_soak.py
     "test/python/test_scenarios.py::test_rugged_terrain_reflexive_avoidance"
     "test/python/test_scenarios.py::test_level_ice_edge_follows_with_the_ice_depth_within_5_cm_with_an_ideal_sonar")
-  # Under ASan the FLS_IMAGE bytes of two runs of one scenario were once seen to differ (the
-  # release build has always matched): an open determinism bug in the image path, not judged
-  # here until it is found; the release run keeps the test.
-  PYTEST_ARGS+=(--deselect test/python/test_sil.py::test_two_runs_give_the_same_bytes)
 fi
 
 status=0

@@ -9,6 +9,9 @@
 //  - Clearance is checked every step and published every 5th; a touch of bottom, ice or
 //    surface ends the run ("collided with bottom" / "collided with ice" / "collided with
 //    surface").
+//  - Leaving the bottom grid ends the run ("left the terrain grid ...", a failed run) unless
+//    the scenario's terrain.outside says what lies beyond it: past the edge the world would
+//    be invented (edge values extended for ever).
 #include "auvsil/plant/plant_node.hpp"
 
 #include <cmath>
@@ -157,7 +160,7 @@ class PlantNode : public runtime::NodeBase {
   // A start whose hull is already in the bottom, the ice or the surface would end the run at
   // tick 0, and a start or waypoint off the bottom grid flies over invented terrain: both are
   // refused unless terrain.outside says what lies beyond the grid.
-  void check_geometry(const config::Scenario& sc, const PlantState& s) const {
+  void check_geometry(const config::Scenario& sc, const PlantState& s) {
     const Clearance c = clearance_->query(s.pos_ned_m, s.R_nb());
     if (c.contact != Contact::kNone) {
       const char* what = c.contact == Contact::kBottom ? "in the bottom"
@@ -174,6 +177,8 @@ class PlantNode : public runtime::NodeBase {
     if (t && t.IsMap() && t["outside"]) return;
     const world::World& w = clearance_->bottom_world();
     const double h = 0.5 * w.cell_m();
+    grid_bounds_ = GridBounds{w.north_min_m() - h, w.north_max_m() + h, w.east_min_m() - h,
+                              w.east_max_m() + h};
     const auto off_grid = [&](double n, double e) {
       return n < w.north_min_m() - h || n > w.north_max_m() + h || e < w.east_min_m() - h ||
              e > w.east_max_m() + h;
@@ -249,6 +254,15 @@ class PlantNode : public runtime::NodeBase {
       std::cerr << "plant: t=" << t << " s: hull touched the " << what << "\n";
       request_end(std::string("collided with ") + what);
     }
+    const Eigen::Vector3d& p = plant_->state().pos_ned_m;
+    if (grid_bounds_ && !ended_ && !grid_bounds_->contains(p.x(), p.y())) {
+      ended_ = true;
+      char m[200];
+      std::snprintf(m, sizeof m, "left the terrain grid at north %.1f m, east %.1f m", p.x(),
+                    p.y());
+      std::cerr << "plant: t=" << t << " s: " << m << "\n";
+      request_end(m);
+    }
   }
 
   void finish() override {
@@ -307,6 +321,14 @@ class PlantNode : public runtime::NodeBase {
   PlantNodeSettings settings_;
   std::unique_ptr<Plant> plant_;
   std::unique_ptr<ClearanceModel> clearance_;
+  // The bottom grid's extent (cell edges) when the run must stay on it (no terrain.outside).
+  struct GridBounds {
+    double north_min_m, north_max_m, east_min_m, east_max_m;
+    bool contains(double n, double e) const {
+      return n >= north_min_m && n <= north_max_m && e >= east_min_m && e <= east_max_m;
+    }
+  };
+  std::optional<GridBounds> grid_bounds_;
   ClearanceWindow clearance_window_;  // 50 Hz truth, published as 10 Hz window minima
   ActuatorFaults actuator_faults_;
   ActuatorCommand last_valid_;

@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import os
-import random
 from pathlib import Path
 
 import pytest
+from auvsil import bus
 
 REPO = Path(__file__).resolve().parents[2]
 BUILD = Path(os.environ.get("AUVSIL_BUILD_DIR", REPO / "build" / "release"))
@@ -26,4 +26,4 @@ def bin_dir() -> Path:
 @pytest.fixture
 def bus_url() -> str:
     """A fresh isolated LCM URL (even port: port + 1 is the control bus)."""
-    return f"udpm://239.255.76.{random.randint(1, 254)}:{2 * random.randint(10000, 32000)}?ttl=0"
+    return bus.fresh_url()

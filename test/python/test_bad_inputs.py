@@ -11,7 +11,6 @@ print a Python traceback or run into its timeout.
 from __future__ import annotations
 
 import os
-import random
 import struct
 import subprocess
 import sys
@@ -21,6 +20,7 @@ from pathlib import Path
 
 import lcm
 import pytest
+from auvsil import bus
 from auvsil.logs import lcm_type, write_log
 from conftest import BIN, BUILD, REPO
 
@@ -225,7 +225,7 @@ def url_case(tmp, argv):
 
 
 def _url() -> str:
-    return f"udpm://239.255.76.{random.randint(1, 254)}:{2 * random.randint(10000, 32000)}?ttl=0"
+    return bus.fresh_url()
 
 
 def _control(url: str) -> str:

@@ -13,7 +13,7 @@ import pytest
 import yaml
 from auvsil import fls, logs
 from conftest import BUILD, REPO
-from PIL import Image
+from PIL import Image, PngImagePlugin
 
 RUGGED = REPO / "config" / "scenarios" / "rugged_terrain.yaml"
 
@@ -80,3 +80,34 @@ def test_refuses_what_it_cannot_draw(both):
     m.n_bytes = len(m.data)
     with pytest.raises(ValueError, match="a palette PNG expected"):
         fls.picture(m)
+
+
+def _image_message(pixels: np.ndarray, compress_level: int, text="0.0") -> bytes:
+    im = Image.fromarray(pixels, mode="P")
+    im.putpalette([v for i in range(256) for v in (i, 255 - i, i // 2)])
+    buf = io.BytesIO()
+    info = PngImagePlugin.PngInfo()
+    info.add_text("fan_axis_deg", text)
+    im.save(buf, "PNG", compress_level=compress_level, pnginfo=info)
+    m = logs.lcm_type("sonar_image_t")()
+    m.utime, m.n_beams, m.n_range_bins, m.encoding = 200000, 45, 256, "png-polar"
+    m.data = buf.getvalue()
+    m.n_bytes = len(m.data)
+    return m.encode()
+
+
+def test_canonical_image_equal_for_the_same_pixels_under_another_deflate_stream():
+    rng = np.random.default_rng(4)
+    px = rng.integers(1, 255, (256, 45), dtype=np.uint8)
+    a, b = _image_message(px, 1), _image_message(px, 9)
+    assert a != b  # two deflate streams of the same picture
+    assert fls.canonical(a) == fls.canonical(b)
+    other = px.copy()
+    other[100, 20] ^= 1  # one echo level off
+    assert fls.canonical(_image_message(other, 1)) != fls.canonical(a)
+    assert fls.canonical(_image_message(px, 1, text="5.0")) != fls.canonical(a)  # the text too
+    # Everything but the PNG is still compared byte for byte.
+    msg = logs.lcm_type("sonar_image_t").decode(a)
+    msg.utime += 1
+    assert fls.canonical(msg.encode()) != fls.canonical(a)
+    assert fls.canonical(b"not a message") == b"not a message"

@@ -12,6 +12,7 @@ import time
 
 import lcm
 import pytest
+from auvsil import fls
 from conftest import REPO
 
 SIL = REPO / "tools" / "sil.sh"
@@ -91,10 +92,12 @@ def test_run_logs_scores_and_stops(tmp_path):
 
 
 def payloads(log) -> dict[str, list[bytes]]:
+    """Every channel's payloads in order; FLS_IMAGE by what its PNG shows (fls.canonical)."""
     out: dict[str, list[bytes]] = {}
     for ev in lcm.EventLog(str(log), "r"):
         if ev.channel != "LCM_SELF_TEST":
-            out.setdefault(ev.channel, []).append(ev.data)
+            data = fls.canonical(ev.data) if ev.channel == "FLS_IMAGE" else ev.data
+            out.setdefault(ev.channel, []).append(data)
     return out
 
 

@@ -1,7 +1,6 @@
 """auvsil.live, headless, fed by lcm-logplayer replaying a crafted log on an isolated bus."""
 
 import json
-import random
 import subprocess
 import sys
 import time
@@ -9,14 +8,14 @@ from pathlib import Path
 
 import matplotlib.image as mpimg
 import pytest
-from auvsil import live, logs
+from auvsil import bus, live, logs
 from test_tools_metrics import craft_run
 
 VENV_BIN = Path(sys.executable).parent
 
 
 def _url():
-    return f"udpm://239.255.76.{random.randint(1, 254)}:{random.randint(20000, 60000)}?ttl=0"
+    return bus.fresh_url()
 
 
 def test_live_follows_a_replayed_log(tmp_path):

@@ -7,21 +7,55 @@
 above 0 unless ``allow_ttl`` (then ``accept_url`` prints a warning). Every ``ttl=``
 counts: liblcm takes the last one, so ``ttl=0&ttl=3`` is a ttl of 3.
 
+``fresh_url()`` draws a URL for one run: a random group in 239.255.76.0/24 and an even
+port P (P + 1 carries the lockstep control bus), both below the kernel's ephemeral port
+range. Every LCM sender's socket is bound to an ephemeral port without SO_REUSEADDR, so a
+bus port inside that range can collide with any process's sender and then cannot be bound
+("Address already in use"): a run would fail at random before tick 0.
+
 CLI (for tools/sil.sh)::
 
     python -m auvsil.bus check URL [--allow-ttl]    # exit 0 ok, 2 refused
+    python -m auvsil.bus fresh                      # prints a fresh run URL
 """
 
 from __future__ import annotations
 
 import argparse
+import random
 import re
 import sys
+from pathlib import Path
 
 #: liblcm's own default, made explicit: the tools never open an implicit bus
 DEFAULT_URL = "udpm://239.255.76.67:7667?ttl=0"
 
 _UDPM = re.compile(r"udpm://(\d{1,3})\.(\d{1,3})\.(\d{1,3})\.(\d{1,3}):(\d{1,5})(?:\?(.*))?")
+
+
+#: the lowest bus port drawn; the highest stays below the ephemeral range
+FRESH_PORT_MIN = 10000
+_EPHEMERAL_RANGE = Path("/proc/sys/net/ipv4/ip_local_port_range")
+
+
+def ephemeral_port_min(path: Path = _EPHEMERAL_RANGE) -> int:
+    """The first port of the kernel's ephemeral range (Linux's default 32768 if unreadable)."""
+    try:
+        return int(path.read_text().split()[0])
+    except (OSError, ValueError, IndexError):
+        return 32768
+
+
+def fresh_url(rng: random.Random | None = None, ephemeral_min: int | None = None) -> str:
+    """A random run URL whose port pair lies below the ephemeral range (see the module doc)."""
+    rng = rng or random.Random()
+    top = (ephemeral_min if ephemeral_min is not None else ephemeral_port_min()) - 2
+    if top - FRESH_PORT_MIN < 2000:
+        # A host whose ephemeral range starts low: no safe band, draw from the whole range
+        # of registered ports (a collision then shows as a clear bind error).
+        top = 60000
+    port = 2 * rng.randint(FRESH_PORT_MIN // 2, top // 2)
+    return f"udpm://239.255.76.{rng.randint(1, 254)}:{port}?ttl=0"
 
 
 class BusUrlError(ValueError):
@@ -79,12 +113,17 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(
         prog="python -m auvsil.bus", description="Check an LCM bus URL against auvsil's rules."
     )
-    ap.add_argument("what", choices=["check"])
-    ap.add_argument("url")
+    ap.add_argument("what", choices=["check", "fresh"])
+    ap.add_argument("url", nargs="?")
     ap.add_argument(
         "--allow-ttl", action="store_true", help="accept a ttl above 0 (with a warning)"
     )
     a = ap.parse_args(argv)
+    if a.what == "fresh":
+        print(fresh_url())
+        return 0
+    if a.url is None:
+        ap.error("check needs a URL")
     try:
         accept_url("auvsil.bus", a.url, a.allow_ttl)
     except BusUrlError as e:

@@ -109,3 +109,26 @@ def picture(msg) -> np.ndarray | None:
     except ValueError:
         axis_deg = 0.0
     return pal[fan_indices(msg, levels, axis_deg)]
+
+
+def canonical(data: bytes) -> bytes:
+    """An encoded ``sonar_image_t`` with its PNG replaced by what the PNG holds (size, mode,
+    text chunks, palette, pixels): equal for two messages that show the same picture.
+
+    The determinism tests and ``auvsil.replay compare`` compare FLS_IMAGE this way. The
+    sonar's deflate (ISA-L) has once been seen to write a different, equally valid stream for
+    the same pixels inside a run (docs/design.md, "Determinism rule"); every other field and
+    channel is compared byte for byte. Bytes that are not a decodable message are returned
+    unchanged (so they still compare byte for byte)."""
+    from .logs import lcm_type
+
+    try:
+        msg = lcm_type("sonar_image_t").decode(data)
+        im = Image.open(io.BytesIO(bytes(msg.data)))
+        im.load()
+    except Exception:  # noqa: BLE001 - not an image message: compare the bytes
+        return data
+    content = repr((im.size, im.mode, sorted(im.info.items()), im.getpalette())).encode()
+    msg.data = content + im.tobytes()
+    msg.n_bytes = len(msg.data)
+    return msg.encode()

@@ -40,7 +40,7 @@ import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from . import logs
+from . import fls, logs
 
 REPO = Path(__file__).resolve().parents[2]
 NODES = ("plant", "sonar", "gnc", "cas")
@@ -220,6 +220,8 @@ def compare_logs(recorded, reference, channels: list[str]) -> Comparison:
         cls = ref_log.type_of(ch) if ch in ref_log else rec_log.type_of(ch)
         for key in sorted(set(rec) | set(ref)):
             a, b = rec.get(key), ref.get(key)
+            if a is not None and b is not None and ch == "FLS_IMAGE" and a != b:
+                a, b = fls.canonical(a), fls.canonical(b)  # the same picture counts as same
             if a is not None and a == b:
                 res.identical += 1
                 continue

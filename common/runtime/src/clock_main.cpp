@@ -91,19 +91,30 @@ int main(int argc, char** argv) {
     std::cerr << "auvsil_clock: " << e.what() << "\n\n" << usage;
     return 2;
   }
-  lcm::LCM lcm(url);
-  if (!lcm.good()) {
-    std::cerr << "auvsil_clock: cannot open the LCM bus " << url << "\n";
+  // The summary is written for every run that got this far, a failed start included, so
+  // the launcher can always say why a run ended (tools/sil.sh reads it).
+  auto write_summary = [&](const RunSummary& summary) {
+    const std::string json = summary.to_json();
+    std::cout << json << std::endl;
+    if (args.count("summary")) std::ofstream(args.at("summary")) << json << "\n";
+  };
+  auto fail_to_start = [&](const std::string& reason) {
+    std::cerr << "auvsil_clock: " << reason << "\n";
+    RunSummary failed;
+    failed.status = "failed";
+    failed.reason = reason;
+    write_summary(failed);
     return 1;
-  }
+  };
+  lcm::LCM lcm(url);
+  if (!lcm.good()) return fail_to_start("cannot open the LCM bus " + url);
   // memq:// (tests) keeps everything in liblcm; udpm reads the control bus raw.
   const bool memq = url.rfind("memq://", 0) == 0;
   std::unique_ptr<ControlSocket> control;
   try {
     if (!memq) control = std::make_unique<ControlSocket>(control_url(url));
   } catch (const ConfigError& e) {
-    std::cerr << "auvsil_clock: " << e.what() << "\n";
-    return 1;
+    return fail_to_start(e.what());
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -127,8 +138,6 @@ int main(int argc, char** argv) {
     if (g_signal) master.stop("interrupted by signal " + std::to_string(g_signal), "", true);
     master.poll(now);
   }
-  const std::string json = master.summary().to_json();
-  std::cout << json << std::endl;
-  if (args.count("summary")) std::ofstream(args.at("summary")) << json << "\n";
+  write_summary(master.summary());
   return master.summary().status == "ended" ? 0 : 1;
 }
