@@ -4,6 +4,7 @@ add_executable(test_cas
   test_reflexive.cpp
   test_edge.cpp
   test_modes.cpp
+  test_mode_logic.cpp
   test_params.cpp
   test_noise_robustness.cpp)
 target_link_libraries(test_cas PRIVATE auvsil_cas_lib auvsil_cas_config GTest::gtest_main)

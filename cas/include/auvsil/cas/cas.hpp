@@ -18,8 +18,8 @@
 // to that dive (hysteresis 2 deg); climbing requests always go as VERTICAL_ALTITUDE, so gnc's
 // min-depth guard stays in force.
 //
-// Transitions (table 10.5, in priority order), each with hysteresis or a dwell time so that
-// the logic never chatters (thesis ch. 12):
+// Transitions (table 10.5, in priority order; the table itself is mode_logic.hpp's), each
+// with hysteresis or a dwell time so that the logic never chatters (thesis ch. 12):
 //   1. a trigger (10.2.1-10.2.3) in transit, depth_limit, or a reflexive manoeuvre's phases
 //      3-4 after the hold-off: reflexive when there is room to climb (depth > min depth +
 //      min_climb_room), otherwise edge_follow ("altitude control impossible by lack of
@@ -59,6 +59,7 @@
 #include "auvsil/cas/edge_follower.hpp"
 #include "auvsil/cas/health.hpp"
 #include "auvsil/cas/ice_detection.hpp"
+#include "auvsil/cas/mode_logic.hpp"
 #include "auvsil/cas/params.hpp"
 #include "auvsil/cas/reflexive.hpp"
 #include "auvsil/cas/sonar.hpp"
@@ -89,6 +90,70 @@ class CollisionAvoidance {
   double yaw_unwrapped_rad() const { return yaw_unwrapped_; }
 
  private:
+  // Fail-safe reaction in force while mode_ is kSafeHold (docs/faults.md); the
+  // lower the value, the more serious (kNone aside).
+  enum class Reaction { kNone, kNavLost, kGuidanceLost, kSonarLost };
+  // What the sonar gives this step (sense).
+  struct Sensed {
+    SonarMeasurements m;                // echo-confirmed and validated (sonar.hpp)
+    std::array<bool, kFlsBeams> ice{};  // FLS beams classified as ice (10.4)
+    double min_depth = 0.0;             // the depth limit (10.3)
+    double climb_limit = 0.0;           // the reflexive climb's limit (ice before the reset)
+    bool sonar_lost = false;            // no usable frame for sonar_loss_grace_s
+  };
+
+  // ---- the phases of step, in order ----
+  void accept_inputs(double t_s, const VehicleState& state_in, const GuidanceInput& guidance_in);
+  CasOutput no_valid_input(CasOutput out) const;
+  CasOutput pass_through(CasOutput out, const GuidanceInput& g);
+  Sensed sense(int64_t now_us, double t_s, const VehicleState& s,
+               const std::optional<SonarFrame>& frame, const VehicleState* sonar_pose);
+  // Input watchdogs and fail-safe reactions (health.hpp, docs/faults.md); returns the faults.
+  unsigned react_to_input_faults(double t_s, const VehicleState& state_in,
+                                 const GuidanceInput& guidance_in, const VehicleState& s,
+                                 const GuidanceInput& g, const std::optional<SonarFrame>& frame,
+                                 const Sensed& z, AutopilotRef& ref);
+  // Table 10.5 (mode_logic.hpp): conditions, dwell timers, decision, carried out.
+  void transition(double t_s, const VehicleState& s, const GuidanceInput& g,
+                  const std::optional<SonarFrame>& frame, const Sensed& z);
+  void output(double t_s, const VehicleState& s, const GuidanceInput& g, const Sensed& z,
+              AutopilotRef& ref);
+  void fill_status(CasOutput& out, const Sensed& z, unsigned faults) const;
+
+  // ---- sense ----
+  void update_side_scan_means(const SonarMeasurements& m, const std::optional<SonarFrame>& frame);
+  void note_usable(const SonarMeasurements& m, double t_s);
+  // ---- react_to_input_faults ----
+  Reaction wanted_reaction(unsigned faults, bool sonar_lost) const;
+  void start_safe_hold(Reaction want, unsigned faults, double t_s, const VehicleState& s,
+                       const std::optional<SonarFrame>& frame, const Sensed& z);
+  std::string safe_hold_reason(Reaction want, unsigned faults, bool climb,
+                               const std::optional<SonarFrame>& frame,
+                               const SonarMeasurements& m) const;
+  // In safe_hold: back to transit once the inputs recovered, else the hold's output.
+  void recover_or_hold(double t_s, unsigned faults, const GuidanceInput& g, const Sensed& z,
+                       AutopilotRef& ref);
+  void track_altimeter_loss(unsigned faults, const VehicleState& s);
+  // ---- transition ----
+  // Triggers 10.2.1-10.2.3; cases 1-2 only once held over trigger_confirm_frames frames.
+  TriggerResult confirmed_trigger(const VehicleState& s, const std::optional<SonarFrame>& frame,
+                                  const Sensed& z);
+  ModeConditions mode_conditions(double t_s, const VehicleState& s, const GuidanceInput& g,
+                                 Trigger trigger, const Sensed& z);
+  void update_dwell_timers(double t_s, const VehicleState& s, const GuidanceInput& g,
+                           const Sensed& z, const ModeConditions& c);
+  // ---- output: one per mode (cas.hpp's header comment) ----
+  void output_transit(const GuidanceInput& g, const Sensed& z, AutopilotRef& ref);
+  void output_depth_limit(const GuidanceInput& g, const Sensed& z, AutopilotRef& ref);
+  void output_reflexive(double t_s, const VehicleState& s, const GuidanceInput& g, const Sensed& z,
+                        AutopilotRef& ref);
+  void output_edge(double t_s, const VehicleState& s, const GuidanceInput& g, const Sensed& z,
+                   AutopilotRef& ref);
+  // The LOS yaw, continuous with what was commanded before; set_yaw: the yaw sent (los: it
+  // is the LOS yaw).
+  double los_yaw(const GuidanceInput& g);
+  void set_yaw(AutopilotRef& ref, double yaw, bool los);
+
   void enter(Mode m, double t_s, std::string reason);
   double speed(const VehicleState& s) const;
   // m with the side-scan ranges replaced by their averages (side_scan_average_s): the side
@@ -110,19 +175,18 @@ class CollisionAvoidance {
   UnreachableWaypointCheck unreachable_;
 
   InputHealth health_;
-  // Fail-safe reaction in force while mode_ is kSafeHold (docs/faults.md).
-  enum class Reaction { kNone, kNavLost, kGuidanceLost, kSonarLost } reaction_ = Reaction::kNone;
-  double hold_depth_alt_m_ = -1.0;
-  double hold_since_s_ = 0.0;  // start of the reaction in force  // depth held while both
-                               // altimeters are lost (-1: none)
+  Reaction reaction_ = Reaction::kNone;
+  double hold_depth_alt_m_ = -1.0;  // depth held while both altimeters are lost (-1: none)
+  double hold_since_s_ = 0.0;       // start of the reaction in force
   std::optional<VehicleState> last_state_;
   std::optional<GuidanceInput> last_guidance_;
   bool have_yaw_ = false;
   double yaw_unwrapped_ = 0.0;
   double last_usable_s_ = -1e9;   // last time a usable frame was seen
   double usable_since_s_ = -1.0;  // start of the current usable streak (-1: not usable)
-  double obstacle_since_s_ = -1.0;
-  double depth_exit_since_s_ = -1.0;
+  // Dwell timers of table 10.5, updated before the decision (-1: condition not holding).
+  double obstacle_since_s_ = -1.0;    // obstacle ahead (depth_limit; reflexive rejoin)
+  double depth_exit_since_s_ = -1.0;  // depth_limit's exit condition
   double hold_yaw_ = 0.0, hold_depth_ = 0.0;
   Trigger last_trigger_ = Trigger::kNone;
   double sss_mean_m_[2] = {-1.0, -1.0};  // port, starboard averages (-1: none yet)
