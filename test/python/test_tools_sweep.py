@@ -35,8 +35,13 @@ FAKE_RUNNER = textwrap.dedent("""
     clearance = 20.0 - abs(h) / 2.0
     m = {"scenario": sc["name"], "completed": sc["current"]["north_mps"] < 0.1,
          "collided": clearance < 12.0, "min_clearance_m": clearance,
+         "min_clearance_bottom_m": clearance, "min_clearance_ice_m": clearance + 5.0,
+         "critical_violation_s": 0.0,
          "xte_rms_m": abs(sc["current"]["north_mps"]) * 10, "xte_max_m": 5.0,
          "cas_mode_time_s": {"transit": 10.0}, "terrain_bottom": sc["terrain"]["bottom"]}
+    if index == 5:  # completed, no contact, but 0.4 s inside the critical distance: a failure
+        m.update(completed=True, collided=False, critical_violation_s=0.4, min_clearance_m=9.6,
+                 min_clearance_bottom_m=9.6, min_clearance_ice_m=3.5)
     (out / "metrics.json").write_text(json.dumps(m))
 """)
 
@@ -82,7 +87,11 @@ def check_summary(out, n):
     assert by[3]["status"] == "failed" and "timeout after 2 s" in by[3]["reason"]
     assert by[4]["status"] == "failed" and "computed from run.lcmlog" in by[4]["reason"]
     assert float(by[4]["min_clearance_m"]) == pytest.approx(25.0)  # salvaged from the log
-    for i in [0] + list(range(5, n)):
+    r5 = by[5]  # ran, completed, never touched, but came inside the critical distance
+    assert r5["status"] == "ok" and r5["completed"] == "True" and r5["collided"] == "False"
+    assert float(r5["critical_violation_s"]) == pytest.approx(0.4)
+    assert r5["success"] == "False"
+    for i in [0] + list(range(6, n)):
         r = by[i]
         assert r["status"] == "ok", r["reason"]
         h = float(r["param:start.heading_deg"])
@@ -101,6 +110,13 @@ def check_summary(out, n):
     summary = json.loads((out / "summary.json").read_text())["summary"]
     assert summary["runs"] == n and summary["failed"] == 4
     assert summary["success"] == sum(r["success"] == "True" for r in rows)
+    assert summary["success"] <= n - 5 and summary["inside_critical"] == 1
+    assert summary["success_rate"] == pytest.approx(summary["success"] / n)
+    ok = [by[i] for i in [0] + list(range(5, n))]
+    assert summary["min_clearance_bottom_m"]["min"] == pytest.approx(
+        min(float(r["min_clearance_bottom_m"]) for r in ok))
+    # the ice is its own figure: run 5 came to 3.5 m of the ice (others 10 m or more)
+    assert summary["min_clearance_ice_m"]["min"] == pytest.approx(3.5)
     assert {f["index"] for f in summary["failures"]} == {1, 2, 3, 4}
     for png in ("success.png", "clearance.png", "xte.png", "params.png"):
         assert (out / png).stat().st_size > 5000
@@ -223,3 +239,45 @@ def test_example_specs_are_valid(name):
     spec = Path(__file__).resolve().parents[2] / "config" / "sweeps" / f"{name}.yaml"
     s = sweep.load_spec(spec)
     assert s["runs"] >= 10 and s["runner"] == "host"
+
+
+def test_strict_success_rule():
+    def run(status="ok", **m):
+        base = {"completed": True, "collided": False, "critical_violation_s": 0.0}
+        base.update(m)
+        return {"status": status, "metrics": base}
+
+    assert sweep.success(run())
+    assert not sweep.success(run(critical_violation_s=0.02))  # completed, but too close
+    assert not sweep.success(run(critical_violation_s=None))  # not shown to be never inside
+    assert not sweep.success(run(completed=False))
+    assert not sweep.success(run(collided=True))
+    assert not sweep.success(run(status="failed"))
+    assert not sweep.success({"status": "ok", "metrics": None})
+    assert sweep.inside_critical(run(critical_violation_s=0.02))
+    assert not sweep.inside_critical(run())
+    from auvsil import noise_campaign
+
+    assert noise_campaign.strict is sweep.success  # one rule, one home
+
+
+def test_first_seed_gives_a_seed_range_and_a_stream_per_spec(spec_file, tmp_path):
+    spec = sweep.load_spec(spec_file)
+    spec["first_seed"] = 1_000_000
+    a = sweep.make_tasks(spec, tmp_path / "a", n_runs=4)
+    assert [t["seed"] for t in a] == [1_000_000, 1_000_001, 1_000_002, 1_000_003]
+    assert [t["params"]["seed"] for t in a] == [t["seed"] for t in a]
+    assert [t["params"] for t in sweep.make_tasks(spec, tmp_path / "b", n_runs=4)] == \
+        [t["params"] for t in a]
+    other = dict(spec, name="another")
+    b = sweep.make_tasks(other, tmp_path / "c", n_runs=4)
+    assert [t["seed"] for t in b] == [t["seed"] for t in a]
+    assert all(x["params"]["start.heading_deg"] != y["params"]["start.heading_deg"]
+               for x, y in zip(a, b, strict=True))
+    # not the generator's stream: default_rng(seed) of the same seed draws otherwise
+    h = a[0]["params"]["start.heading_deg"]
+    assert h != pytest.approx(np.random.default_rng(1_000_000).uniform(-30, 30))
+    p = tmp_path / "bad.yaml"
+    p.write_text(spec_file.read_text() + "first_seed: -1\n")
+    with pytest.raises(sweep.SpecError, match="first_seed"):
+        sweep.load_spec(p)

@@ -40,6 +40,7 @@ from pathlib import Path
 import yaml
 
 from .sweep import run_sweep
+from .sweep import success as strict  # the one strict rule (auvsil.sweep.success)
 from .terrain import COMMITTED
 
 REPO = Path(__file__).resolve().parents[2]
@@ -56,12 +57,6 @@ LEVELS = {
                   "dropout_probability": 0.01, "grazing_dropout_deg": 80.0,
                   "spurious_probability": 0.002},
 }
-
-
-def strict(run: dict) -> bool:
-    m = run.get("metrics") or {}
-    return (run.get("status") == "ok" and bool(m.get("completed")) and not m.get("collided")
-            and (m.get("critical_violation_s") or 0.0) == 0.0)
 
 
 def campaign(level="fls", seeds=10, first_seed=1, scenarios=THESIS, workers=2, out=None,

@@ -9,8 +9,9 @@ The spec (examples in config/sweeps/):
     scenario: ../scenarios/rugged.yaml   # base scenario, relative to the spec file
     runs: 20                             # number of variations
     seed: 7                              # master seed; run i gets its own seed from (seed, i)
+    first_seed: 1000000                  # or: run i's seed is first_seed + i (seed ranges)
     workers: 2                           # parallel runs (local process pool)
-    runner: host                         # host | processes | a command, see below
+    runner: host                         # host | host_metrics | processes | a command
     timeout_s: 900                       # wall-time limit of one run (default 2 max_time_s + 60)
     vary:                                # dotted keys into the scenario -> distribution
       start.heading_deg: {uniform: [-20, 20]}
@@ -30,11 +31,20 @@ followed by ``terrain.generator.obstacles: {list: ...}`` replaces the base
 scenario's terrain by generated ones. The run's seed also becomes the scenario's ``seed``
 unless ``vary`` sets it.
 
+Seeds: run i's seed is ``run_seed(seed, i)`` and its draws come from
+``numpy.random.default_rng(run seed)``. With ``first_seed`` (seed ranges, auvsil.campaign)
+run i's seed is ``first_seed + i`` and its draws come from
+``numpy.random.default_rng([0, run seed, crc32(name)])``: a stream of its own per spec,
+apart from the ``default_rng(run seed)`` of a terrain generator seeded with the run's seed.
+
 Each run gets a folder ``DIR/runs/run_NNNN`` with its ``scenario.yaml`` (terrain
 paths absolute; a ``terrain.generator`` block is expanded to .asc files in the
 run folder by ``auvsil.terrain``), then one subprocess: the runner. ``host``
 is ``tools/sil.sh run {scenario} --out {out} --host`` (the single-process memq
-lockstep host), ``processes`` the same without ``--host``; any other string or
+lockstep host), ``host_metrics`` the same with ``--no-plots --no-images`` (metrics only: no
+plots, no FLS images, whose absence leaves the CAS's messages byte for byte the same,
+auvsil.bench ``cas_same_without_images``; a fifth of the wall time), ``processes`` the same
+without ``--host``; any other string or
 list is a command with the placeholders {scenario} {out} {seed} {index} {repo}
 {python} {spec_dir}. The runner must write ``{out}/metrics.json`` (and usually
 ``run.lcmlog``); its output goes to ``runner.log``. Runs are isolated by the
@@ -44,10 +54,17 @@ A run that fails (bad variation, non-zero exit, timeout, missing or invalid
 metrics.json, a crashed worker) is kept in the summary with status ``failed``
 and its reason; when it left a log, its metrics are computed from the log.
 
-Output in DIR: ``summary.csv`` (one row per run: status, reason, sampled
-parameters, metrics), ``summary.json`` (aggregates and every run),
-``success.png`` (outcomes and success rate; success = run ok, mission completed,
-no collision), ``clearance.png`` (distribution of the least clearance against
+A run **succeeds** (``success(run)``, the one rule of every campaign: auvsil.noise_campaign
+and auvsil.campaign import it) only when it ran (status ok), the mission ``completed``, it
+did not ``collide`` and it never was inside the critical distance (``critical_violation_s``
+== 0); a run that completes but spent any time inside the critical distance fails.
+
+Output in DIR: ``summary.csv`` (one row per run: status, success, reason, sampled
+parameters, metrics), ``summary.json`` (aggregates: success count and rate by that rule,
+contacts, runs inside the critical distance, the least clearance overall, to the bottom
+(``min_clearance_bottom_m``) and to the ice (``min_clearance_ice_m``); and every run),
+``success.png`` (outcomes: success, inside critical, incomplete, collided, failed to run),
+``clearance.png`` (distribution of the least clearance against
 the critical distance), ``xte.png`` (cross-track error RMS and max), ``params.png`` (least clearance
 against each numeric varied parameter).
 ``--scheduler ADDRESS`` runs the same tasks on a Dask distributed cluster
@@ -69,6 +86,7 @@ import subprocess
 import sys
 import time
 import traceback
+import zlib
 from pathlib import Path
 
 import numpy as np
@@ -80,12 +98,15 @@ REPO = Path(__file__).resolve().parents[2]
 _SIL = REPO / "tools" / "sil.sh"
 RUNNERS = {
     "host": [str(_SIL), "run", "{scenario}", "--out", "{out}", "--host"],
+    "host_metrics": [str(_SIL), "run", "{scenario}", "--out", "{out}", "--host", "--no-plots",
+                     "--no-images"],
     "processes": [str(_SIL), "run", "{scenario}", "--out", "{out}"],
 }
-METRIC_COLUMNS = ("completed", "collided", "min_clearance_m", "critical_violation_s",
-                  "xte_rms_m", "xte_max_m", "altitude_error_rms_m", "path_length_m",
+METRIC_COLUMNS = ("completed", "collided", "min_clearance_m", "min_clearance_bottom_m",
+                  "min_clearance_ice_m", "critical_violation_s", "xte_rms_m", "xte_max_m",
+                  "altitude_error_rms_m", "path_length_m", "path_length_horizontal_m",
                   "sim_time_s", "wall_time_s", "rt_factor", "reflexive_count",
-                  "edge_follow_count")
+                  "edge_follow_count", "stop_reason")
 MODES = ("disabled", "transit", "reflexive", "depth_limit", "edge_follow", "safe_hold")
 
 
@@ -107,8 +128,8 @@ def load_spec(path) -> dict:
         raise SpecError(f"{path}: not valid YAML: {e}") from e
     if not isinstance(spec, dict):
         raise SpecError(f"{path}: a sweep spec must be a YAML map")
-    allowed = {"name", "description", "scenario", "runs", "seed", "workers", "runner",
-               "timeout_s", "vary"}
+    allowed = {"name", "description", "scenario", "runs", "seed", "first_seed", "workers",
+               "runner", "timeout_s", "vary"}
     extra = sorted(set(spec) - allowed)
     if extra:
         raise SpecError(f"{path}: {extra[0]}: unknown key (allowed: {', '.join(sorted(allowed))})")
@@ -126,6 +147,10 @@ def load_spec(path) -> dict:
         if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
             raise SpecError(f"{path}: {key}: {v!r} is not an integer in [{lo}, {hi}]")
         spec[key] = v
+    fs = spec.get("first_seed")
+    if fs is not None and (isinstance(fs, bool) or not isinstance(fs, int)
+                           or not 0 <= fs <= (1 << 53) - 100000):
+        raise SpecError(f"{path}: first_seed: {fs!r} is not an integer in [0, 2^53 - 100000]")
     t = spec.get("timeout_s")
     if t is not None and (isinstance(t, bool) or not isinstance(t, (int, float)) or t <= 0):
         raise SpecError(f"{path}: timeout_s: {t!r} is not a positive number of seconds")
@@ -258,8 +283,12 @@ def make_tasks(spec: dict, out: Path, runner=None, n_runs=None) -> list[dict]:
     timeout = spec.get("timeout_s") or 2 * base.max_time_s + 60
     tasks = []
     for i in range(n):
-        seed = run_seed(spec["seed"], i)
-        rng = np.random.default_rng(seed)
+        if spec.get("first_seed") is not None:
+            seed = spec["first_seed"] + i
+            rng = np.random.default_rng([0, seed, zlib.crc32(spec["name"].encode())])
+        else:
+            seed = run_seed(spec["seed"], i)
+            rng = np.random.default_rng(seed)
         params = {k: sample(d, rng, seed) for k, d in spec["vary"].items()}
         tasks.append({
             "index": i, "seed": seed, "params": params,
@@ -492,8 +521,24 @@ def run_dask(tasks, address, progress=None) -> list[dict]:
 
 
 def success(r) -> bool:
+    """The strict rule of every sweep and campaign: the run ran (status ok), the mission
+    completed, no collision, and no time inside the critical distance (a missing
+    critical_violation_s is no proof of that: failure)."""
     m = r.get("metrics") or {}
-    return r["status"] == "ok" and m.get("completed") is True and m.get("collided") is False
+    inside = m.get("critical_violation_s")
+    return (r.get("status") == "ok" and m.get("completed") is True
+            and m.get("collided") is False and _num(inside) is not None and inside == 0)
+
+
+def inside_critical(r) -> bool:
+    """The run spent time inside the critical distance."""
+    v = _num((r.get("metrics") or {}).get("critical_violation_s"))
+    return v is not None and v > 0
+
+
+def _spread(results, key):
+    v = [x for x in (_num((r.get("metrics") or {}).get(key)) for r in results) if x is not None]
+    return {"min": min(v), "median": float(np.median(v)), "max": max(v)} if v else None
 
 
 def _num(v):
@@ -528,8 +573,6 @@ def write_summary(results, out: Path, spec: dict, crit_m: float) -> dict:
             w.writerow([_csv_value(v) for v in row])
     n = len(results)
     ok = [r for r in results if r["status"] == "ok"]
-    clear = [_num((r["metrics"] or {}).get("min_clearance_m")) for r in results if r["metrics"]]
-    clear = [c for c in clear if c is not None]
     xte = [_num((r["metrics"] or {}).get("xte_rms_m")) for r in ok]
     xte = [x for x in xte if x is not None]
     agg = {
@@ -541,9 +584,10 @@ def write_summary(results, out: Path, spec: dict, crit_m: float) -> dict:
         "incomplete": sum(r["status"] == "ok" and not (r["metrics"] or {}).get("completed")
                           for r in results),
         "critical_distance_m": crit_m,
-        "min_clearance_m": {"min": min(clear), "median": float(np.median(clear)),
-                            "max": max(clear)} if clear else None,
-        "critical_violations": sum(c < crit_m for c in clear),
+        "inside_critical": sum(inside_critical(r) for r in results),
+        "min_clearance_m": _spread(results, "min_clearance_m"),
+        "min_clearance_bottom_m": _spread(results, "min_clearance_bottom_m"),
+        "min_clearance_ice_m": _spread(results, "min_clearance_ice_m"),
         "xte_rms_m": {"median": float(np.median(xte)), "max": max(xte)} if xte else None,
         "failures": [{"index": r["index"], "reason": r["reason"]} for r in results
                      if r["status"] != "ok"],
@@ -561,7 +605,7 @@ def plot_summary(results, out: Path, crit_m: float, name: str):
     import matplotlib.pyplot as plt
 
     n = len(results)
-    cats = {"success": 0, "incomplete": 0, "collided": 0, "failed": 0}
+    cats = {"success": 0, "inside critical": 0, "incomplete": 0, "collided": 0, "failed": 0}
     for r in results:
         m = r.get("metrics") or {}
         if r["status"] != "ok":
@@ -570,15 +614,17 @@ def plot_summary(results, out: Path, crit_m: float, name: str):
             cats["collided"] += 1
         elif not m.get("completed"):
             cats["incomplete"] += 1
-        else:
+        elif success(r):
             cats["success"] += 1
-    fig, ax = plt.subplots(figsize=(6, 4))
-    colours = ["#2ca02c", "#ff7f0e", "#d62728", "#7f7f7f"]
+        else:
+            cats["inside critical"] += 1
+    fig, ax = plt.subplots(figsize=(7, 4))
+    colours = ["#2ca02c", "#bcbd22", "#ff7f0e", "#d62728", "#7f7f7f"]
     bars = ax.bar(list(cats), list(cats.values()), color=colours)
     ax.bar_label(bars)
     rate = cats["success"] / n if n else 0.0
     ax.set_ylabel("runs")
-    ax.set_title(f"{name}: success rate {100 * rate:.0f} % of {n} runs")
+    ax.set_title(f"{name}: strict success {100 * rate:.0f} % of {n} runs")
     fig.tight_layout()
     fig.savefig(out / "success.png", dpi=100)
     plt.close(fig)
@@ -663,7 +709,9 @@ def build_once(out: Path) -> dict:
 
 
 def run_sweep(spec_path, out=None, workers=None, scheduler=None, runner=None, n_runs=None,
-              progress=True) -> dict:
+              progress=True, env=None) -> dict:
+    """Runs a sweep; ``env`` adds environment variables to every run (also on Dask
+    workers, whose own environment is not the caller's)."""
     spec = load_spec(spec_path)
     if out is None:
         out = REPO / "runs" / "sweeps" / f"{spec['name']}-{time.strftime('%Y%m%d-%H%M%S')}"
@@ -674,10 +722,11 @@ def run_sweep(spec_path, out=None, workers=None, scheduler=None, runner=None, n_
     except ScenarioError as e:
         raise SpecError(f"{spec['spec_file']}: scenario: {e}") from e
     crit = load_scenario(spec["scenario"]).cas.critical_distance_m
+    extra = dict(env or {})
     if _builtin(runner if runner is not None else spec["runner"]):
-        env = build_once(out)
-        for t in tasks:
-            t["env"] = env
+        extra.update(build_once(out))
+    for t in tasks:
+        t["env"] = extra
     prog = Progress(len(tasks)) if progress else None
     if scheduler:
         results = run_dask(tasks, scheduler, prog)
@@ -708,9 +757,9 @@ def main(argv=None) -> int:
         print(f"error: {e}", file=sys.stderr)
         return 2
     rate = agg["success_rate"]
-    print(f"{agg['runs']} runs: {agg['success']} succeeded ({100 * (rate or 0):.0f} %), "
+    print(f"{agg['runs']} runs: {agg['success']} succeeded strictly ({100 * (rate or 0):.0f} %), "
           f"{agg['failed']} failed to run, {agg['collided']} collided, "
-          f"{agg['incomplete']} incomplete")
+          f"{agg['incomplete']} incomplete, {agg['inside_critical']} inside the critical distance")
     for f in agg["failures"]:
         print(f"  run {f['index']}: {f['reason']}")
     print(f"summary: {agg['out']}/summary.csv")

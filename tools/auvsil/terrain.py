@@ -21,6 +21,15 @@ Families (thesis 11.1-11.6, table 11.1; the route runs north along east = 0):
   too small a gap to keep both distances.
 * ``varying_ice``: the same bottom under undulating ice of varying draft.
 
+Held-out families (``HELDOUT``, issue 14: terrain the CAS was never tuned on, flown by
+``python -m auvsil.campaign``): ``seamount_field``, ``ridge_low``, ``ridge_high``,
+``canyon``, ``wall_gap``, ``dead_end``, ``ice_keel_rising_bottom``, ``ice_leads``,
+``pressure_ridges``. Each draws its geometry from ``numpy.random.default_rng(seed)`` within
+the parameter ranges of its builder's docstring (given parameters must lie in them), comes
+with its route, and is passable by the thesis's rules (``passable_mask``, ``route_passable``;
+docs/terrain_families.md says why for each). The grids are 2.5-D (one bottom elevation and
+one ice underside per cell): an overhanging bottom cannot be expressed.
+
 CLI (regenerates the committed grids of config/scenarios/terrain)::
 
     python -m auvsil.terrain --help
@@ -37,8 +46,12 @@ optional ``obstacles`` list) into files, for auvsil.scenario/auvsil.sweep.
 from __future__ import annotations
 
 import argparse
+import functools
+import inspect
 import math
 import sys
+from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -336,12 +349,494 @@ def flat(
 FAMILIES["flat"] = flat
 
 
+# ---- held-out families (issue 14) ----------------------------------------------------
+#
+# Terrain the CAS was never tuned on, for auvsil.campaign. Each family draws its geometry
+# from a seeded numpy Generator within the ranges of its docstring (a parameter given
+# explicitly, as a campaign's ``vary`` block does, must lie in that range), and every case
+# is passable by the thesis's rules: there is a path from the start through the waypoints on
+# which the vehicle stays at least the critical distance from bottom and ice while never
+# shallower than the depth limit (surface or ice + min_surface_distance_m). docs/
+# terrain_families.md says why for each family. The grids are 2.5-D (one bottom elevation
+# and one ice underside per cell, the world model's form): an overhanging bottom cannot be
+# expressed and is not faked.
+
+#: The CAS geometry the held-out families are built against: thesis table 11.1 as
+#: config/cas/cas.yaml holds it (a test checks) and the leg altitude of the campaigns.
+DEPTH_LIMIT_M = 15.0  # min_surface_distance_m: depth limit below the surface or the ice
+CRITICAL_M = 10.0  # critical_distance_m
+LEG_ALTITUDE_M = 20.0  # altitude_m of every campaign waypoint
+HULL_RADIUS_M = 0.375  # config/vehicle/hugin1000.yaml hull diameter / 2 (clearance capsule)
+PASS_MARGIN_M = 2.0  # the least extra room a passable case leaves beyond the critical distance
+
+
+@dataclass(frozen=True)
+class HeldOutFamily:
+    """A held-out family: its builder, parameter ranges, route and grid."""
+
+    name: str
+    build: Callable  # (rng, p, template Grid, N, E) -> (bottom z, ice z or None)
+    ranges: dict  # parameter -> (lo, hi); integers where both bounds are ints
+    route: tuple  # ((north, east) of the start, then of each waypoint) [m]
+    start_depth_m: float  # the campaign's start depth (at least the leg altitude above bottom)
+    extent: tuple = (-150.0, 950.0, -400.0, 400.0)
+    cell_m: float = 10.0
+    blocks: bool = False  # has features that cannot be passed over (edge following needed)
+    has_ice: bool = False
+
+    @property
+    def doc(self) -> str:
+        return inspect.getdoc(self.build) or ""
+
+
+def _along_across(N, E, north, east, angle_deg):
+    """Coordinates in a frame whose axis is turned angle_deg from east towards north: along
+    the axis, and across it (positive on the north side)."""
+    a = math.radians(angle_deg)
+    dn, de = N - north, E - east
+    return de * math.cos(a) + dn * math.sin(a), dn * math.cos(a) - de * math.sin(a)
+
+
+def _flank(dist, top, half_top, slope_deg):
+    """Elevation of a flat-topped feature: top within half_top of its axis, falling at
+    slope_deg beyond."""
+    return top - np.clip(dist - half_top, 0.0, None) * math.tan(math.radians(slope_deg))
+
+
+def _smoothstep(x):
+    x = np.clip(x, 0.0, 1.0)
+    return x * x * (3.0 - 2.0 * x)
+
+
+def _draw_params(rng, ranges: dict, given: dict, family: str) -> dict:
+    """Every parameter drawn in a fixed order (the same seed gives the same values whatever
+    is given), then the given ones checked against their range and used."""
+    unknown = sorted(set(given) - set(ranges))
+    if unknown:
+        raise ValueError(f"{family}: unknown parameter {unknown[0]!r} (one of "
+                         f"{', '.join(ranges)}, cell_m, extent, obstacles)")
+    p = {}
+    for k, (lo, hi) in ranges.items():
+        integer = isinstance(lo, int) and isinstance(hi, int)
+        p[k] = int(rng.integers(lo, hi + 1)) if integer else float(rng.uniform(lo, hi))
+        v = given.get(k)
+        if v is None:
+            continue
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) \
+                or (integer and int(v) != v):
+            kind = "an integer" if integer else "a number"
+            raise ValueError(f"{family}: {k}: {v!r} is not {kind}")
+        if not lo <= v <= hi:
+            raise ValueError(f"{family}: {k}: {v:g} out of range [{lo:g}, {hi:g}]")
+        p[k] = int(v) if integer else float(v)
+    return p
+
+
+SEAMOUNT_RADIUS_M = (30.0, 70.0)  # base radius of a seamount
+ISLET_TOP_M = (-6.0, 15.0)  # elevation of an islet's top: 6 m deep to 15 m above the surface
+LOW_SEAMOUNT_MIN_DEPTH_M = DEPTH_LIMIT_M + CRITICAL_M + 10.0  # 35 m: a low top is no shallower
+ISLET_SPACING_M = 70.0  # least horizontal room between two islets' impassable footprints
+ISLET_ROUTE_CLEARANCE_M = 60.0  # ... and between a footprint and the start or a waypoint
+
+
+def _seamount_field(rng, p, g, N, E):
+    """Seamounts on a plain: ``seamounts`` (4-9) of them, ``islets`` (1-3) of which break the
+    depth limit (top 6 m deep to 15 m above the surface: edge following round them); the
+    others keep their tops at least 35 m deep (depth limit + critical distance + 10 m: passed
+    over). Plain at ``base_depth_m`` (100-150 m) +- 4 m; each seamount a steep-sided hill of
+    base radius 30-70 m (sharpness 2.5-4), centred at north 120-620 m, east within 220 m of
+    the route; the first islet within 40 m of the route line. Islets' impassable footprints
+    (shallower than depth limit + critical distance + 2 m) keep 70 m between each other and
+    60 m from the start and the waypoints, so a passage always exists. Route: north along
+    east = 0 to 750 m."""
+    base = -p["base_depth_m"]
+    z = base + _smooth_noise(rng, N.shape, 4.0)
+    block = -(DEPTH_LIMIT_M + CRITICAL_M + PASS_MARGIN_M)
+    n_islets = min(p["islets"], p["seamounts"])
+    feet = []  # (north, east, footprint radius) of the islets
+    for k in range(p["seamounts"]):
+        islet = k < n_islets
+        for _ in range(1000):
+            n = rng.uniform(120.0, 620.0)
+            e = rng.uniform(-40.0, 40.0) if k == 0 else rng.uniform(-220.0, 220.0)
+            r = rng.uniform(*SEAMOUNT_RADIUS_M)
+            sharp = rng.uniform(2.5, 4.0)
+            top = (rng.uniform(*ISLET_TOP_M) if islet
+                   else rng.uniform(base + 15.0, -LOW_SEAMOUNT_MIN_DEPTH_M))
+            h = top - base
+            if not islet:
+                break
+            foot = r * math.log(h / (block - base)) ** (1.0 / sharp)
+            if all(math.hypot(n - rn, e - re) - foot >= ISLET_ROUTE_CLEARANCE_M
+                   for rn, re in _HELDOUT_ROUTES["seamount_field"]) and all(
+                    math.hypot(n - fn, e - fe) - foot - ff >= ISLET_SPACING_M
+                    for fn, fe, ff in feet):
+                feet.append((n, e, foot))
+                break
+        else:
+            raise RuntimeError("seamount_field: no room for an islet (cannot happen)")
+        z = np.maximum(z, base + h * np.exp(-((np.hypot(N - n, E - e) / r) ** sharp)))
+    return z, None
+
+
+def _ridge_low(rng, p, g, N, E):
+    """A ridge across the whole grid, low enough to pass over: its crest never shallower than
+    ``crest_depth_m`` (35-60 m: the depth limit + the critical distance + at least 10 m), with
+    saddles up to ``saddle_m`` (0-20 m) deeper along it. Axis through north
+    ``ridge_north_m`` (300-450 m) on the route, turned ``angle_deg`` (-35..35 deg) from east;
+    flat crest ``top_width_m`` (10-60 m) wide, flanks at ``flank_slope_deg`` (30-70 deg) down
+    to a plain at ``base_depth_m`` (110-160 m) +- 3 m. Route: north along east = 0 to 750 m."""
+    along, across = _along_across(N, E, p["ridge_north_m"], 0.0, p["angle_deg"])
+    wave = rng.uniform(150.0, 400.0)
+    crest = -p["crest_depth_m"] - p["saddle_m"] * 0.5 * (
+        1.0 + np.sin(2 * np.pi * along / wave + rng.uniform(0, 2 * np.pi)))
+    ridge = _flank(np.abs(across), crest, 0.5 * p["top_width_m"], p["flank_slope_deg"])
+    return np.maximum(-p["base_depth_m"] + _smooth_noise(rng, N.shape, 3.0), ridge), None
+
+
+def _ridge_high(rng, p, g, N, E):
+    """A ridge across the route too shallow to pass over, with both ends inside the grid: crest
+    elevation ``crest_m`` (-8..5 m: 8 m deep to 5 m above the surface, shallower than the depth
+    limit), flat crest ``top_width_m`` (10-40 m), flanks and rounded ends at
+    ``flank_slope_deg`` (40-75 deg), plain at ``base_depth_m`` (100-150 m) +- 3 m. Axis through
+    north ``ridge_north_m`` (330-450 m), east 0, turned ``angle_deg`` (-30..30 deg) from east;
+    it runs ``west_end_m`` (120-280 m) to the west and ``east_end_m`` (120-280 m) to the east
+    along its axis, so one way round is shorter; the grid (east +-500 m) leaves more than
+    150 m of plain beyond either end. Route: north along east = 0 to 800 m (one leg)."""
+    along, across = _along_across(N, E, p["ridge_north_m"], 0.0, p["angle_deg"])
+    t = np.clip(along, -p["west_end_m"], p["east_end_m"])
+    d = np.hypot(along - t, across)
+    ridge = _flank(d, p["crest_m"], 0.5 * p["top_width_m"], p["flank_slope_deg"])
+    return np.maximum(-p["base_depth_m"] + _smooth_noise(rng, N.shape, 3.0), ridge), None
+
+
+def _canyon(rng, p, g, N, E):
+    """A plateau across the whole grid (top ``wall_top_m``, -8..5 m: impassable) cut by a
+    straight canyon along the route: floor at ``floor_depth_m`` (90-140 m) +- 1.5 m, the same
+    depth as the plain outside, walls at ``wall_slope_deg`` (60-80 deg), ``width_m`` (40-80 m)
+    wide at the vehicle's depth (floor + the 20 m leg altitude), centred ``offset_m``
+    (-5..5 m) east of the route. The plateau spans north ``canyon_south_m`` (150-250 m) to
+    that + ``length_m`` (250-400 m). The vehicle on the route line at the leg altitude keeps
+    (width / 2 - |offset|) sin(slope) >= 13 m from the walls. 5 m cells. Route: north along
+    east = 0 to 750 m (the first waypoint, 350 m, lies inside the canyon)."""
+    tan = math.tan(math.radians(p["wall_slope_deg"]))
+    floor = -p["floor_depth_m"] + _smooth_noise(rng, N.shape, 1.5)
+    w_floor = p["width_m"] - 2.0 * LEG_ALTITUDE_M / tan
+    cut = -p["floor_depth_m"] + np.clip(np.abs(E - p["offset_m"]) - 0.5 * w_floor, 0.0,
+                                         None) * tan
+    north = p["canyon_south_m"] + p["length_m"]
+    outside = np.clip(np.maximum(p["canyon_south_m"] - N, N - north), 0.0, None)
+    plateau = p["wall_top_m"] - outside * tan
+    return np.maximum(floor, np.minimum(plateau, cut)), None
+
+
+def _wall_gap(rng, p, g, N, E):
+    """A wall across the whole grid (top ``wall_top_m``, -8..5 m: impassable), ``thickness_m``
+    (20-60 m) thick at the top, faces at ``wall_slope_deg`` (60-85 deg), its axis through north
+    ``wall_north_m`` (330-450 m) turned ``angle_deg`` (-20..20 deg) from east, on a plain at
+    ``base_depth_m`` (100-150 m) +- 3 m; a gap cut down to the plain, ``gap_width_m``
+    (60-120 m) wide at the vehicle's depth (plain + 20 m), centred where the axis is at east
+    ``gap_east_m`` (-150..150 m): on the route or off it. Route: north along east = 0 to
+    800 m (one leg)."""
+    tan = math.tan(math.radians(p["wall_slope_deg"]))
+    along, across = _along_across(N, E, p["wall_north_m"], 0.0, p["angle_deg"])
+    wall = _flank(np.abs(across), p["wall_top_m"], 0.5 * p["thickness_m"], p["wall_slope_deg"])
+    along_gap = p["gap_east_m"] / math.cos(math.radians(p["angle_deg"]))
+    w_floor = p["gap_width_m"] - 2.0 * LEG_ALTITUDE_M / tan
+    cut = -p["base_depth_m"] + np.clip(np.abs(along - along_gap) - 0.5 * w_floor, 0.0, None) * tan
+    plain = -p["base_depth_m"] + _smooth_noise(rng, N.shape, 3.0)
+    return np.maximum(plain, np.minimum(wall, cut)), None
+
+
+def _dead_end(rng, p, g, N, E):
+    """A bay open to the south that the route runs into: walls of top ``wall_top_m`` (-8..5 m:
+    impassable), ``thickness_m`` (20-50 m) thick at the top, faces at ``wall_slope_deg``
+    (65-85 deg), on a plain at ``base_depth_m`` (100-150 m) +- 3 m. At the vehicle's depth
+    (plain + 20 m) the bay is ``bay_width_m`` (120-200 m) wide (room for a 180 deg turn, 43 m
+    across, with more than the critical distance each side) and ``bay_depth_m`` (150-250 m)
+    deep from its mouth at north ``mouth_north_m`` (100-200 m) to the back wall; its axis lies
+    ``offset_m`` (-20..20 m) east of the route. The only waypoint lies 800 m north, behind the
+    back wall: the vehicle must leave the bay and go round it (the grid leaves more than 150 m
+    of plain outside the walls). Route: north along east = 0 to 800 m (one leg)."""
+    tan = math.tan(math.radians(p["wall_slope_deg"]))
+    level = -p["base_depth_m"] + LEG_ALTITUDE_M
+    run = (p["wall_top_m"] - level) / tan  # horizontal run of a face from the top to the level
+    half_t = 0.5 * p["thickness_m"]
+    wc = 0.5 * p["bay_width_m"] + half_t + run  # wall axes east/west of the bay axis
+    n0 = p["mouth_north_m"]
+    n1 = n0 + p["bay_depth_m"] + half_t + run  # back wall axis
+    e0 = p["offset_m"]
+    z = -p["base_depth_m"] + _smooth_noise(rng, N.shape, 3.0)
+    for (na, ea), (nb, eb) in (((n0, e0 - wc), (n1, e0 - wc)), ((n0, e0 + wc), (n1, e0 + wc)),
+                               ((n1, e0 - wc), (n1, e0 + wc))):
+        dn, de = nb - na, eb - ea
+        t = np.clip(((N - na) * dn + (E - ea) * de) / (dn * dn + de * de), 0.0, 1.0)
+        d = np.hypot(N - na - t * dn, E - ea - t * de)
+        z = np.maximum(z, _flank(d, p["wall_top_m"], half_t, p["wall_slope_deg"]))
+    return z, None
+
+
+def _ice_keel_rising_bottom(rng, p, g, N, E):
+    """Level ice of ``level_draft_m`` (1-5 m) +- 0.3 m with one pressure-ridge keel across the
+    whole grid, ``keel_draft_m`` (15-30 m) deep, flat-bottomed over 10 m and ``keel_width_m``
+    (30-70 m) wide at the level ice, axis through north ``keel_north_m`` (380-450 m) turned
+    ``angle_deg`` (-15..15 deg) from east. Under it the bottom rises from ``base_depth_m``
+    (100-140 m) over ``rise_length_m`` (150-250 m; the rise starts at least 50 m ahead of the
+    start) to a flat top ``gap_m`` (28-34 m) below the keel, keel width + ``top_extra_m``
+    (20-60 m) long: at the depth limit under the keel
+    (keel + 15 m) the vehicle keeps 15 m to the ice and gap - 15 = 13-19 m to the bottom: more
+    than the critical distance to both, less than the 20 m leg altitude. Route: north along
+    east = 0 to 750 m."""
+    along, across = _along_across(N, E, p["keel_north_m"], 0.0, p["angle_deg"])
+    level = np.clip(p["level_draft_m"] + _smooth_noise(rng, N.shape, 0.3), 0.5, None)
+    half, flat = 0.5 * p["keel_width_m"], 5.0
+    keel = p["keel_draft_m"] * np.ones_like(N)
+    frac = np.clip((half - np.abs(across)) / (half - flat), 0.0, 1.0)
+    draft = level + (keel - level) * frac
+    top = -(p["keel_draft_m"] + p["gap_m"])
+    t = np.clip(np.abs(across) - 0.5 * (p["keel_width_m"] + p["top_extra_m"]), 0.0, None)
+    s = _smoothstep(t / p["rise_length_m"])
+    base = -p["base_depth_m"] + _smooth_noise(rng, N.shape, 3.0)
+    return top + (base - top) * s, -draft
+
+
+LEAD_WIDTH_M = (15.0, 60.0)  # width of an open lead
+LEAD_ANGLE_DEG = (-60.0, 60.0)  # a lead's direction from east
+
+
+def _ice_leads(rng, p, g, N, E):
+    """Floes of draft ``floe_draft_m`` (2-8 m) x 0.65-1.35 (smooth variation) broken by
+    ``leads`` (1-4) open leads (NaN cells: open water, as in every ice grid here), each 15-60 m
+    wide, crossing the route between north 120 and 650 m at -60..60 deg from east. The bottom
+    (``base_depth_m``, 70-110 m, +- 3 m) rises to a shoal across the grid, its top
+    ``shoal_room_m`` (14-30 m) below the depth limit under the deepest floe (deepest draft +
+    15 m), ``shoal_length_m`` (60-160 m) long at north ``shoal_north_m`` (350-450 m), ramps
+    100-200 m long: the vehicle flies under the ice at or near the depth limit, always more
+    than the critical distance from the bottom (the CAS holds the deepest ice it saw, so the
+    deepest floe counts everywhere). Route: north along east = 0 to 750 m."""
+    draft = p["floe_draft_m"] * (1.0 + _smooth_noise(rng, N.shape, 0.35, octaves=3))
+    leads = np.zeros(N.shape, bool)
+    centres = []
+    for _ in range(p["leads"]):
+        for _ in range(1000):
+            n = rng.uniform(120.0, 650.0)
+            if all(abs(n - c) >= 60.0 for c in centres):
+                break
+        centres.append(n)
+        _, across = _along_across(N, E, n, 0.0, rng.uniform(*LEAD_ANGLE_DEG))
+        leads |= np.abs(across) < 0.5 * rng.uniform(*LEAD_WIDTH_M)
+    deepest = float(draft[~leads].max())
+    top = -(deepest + DEPTH_LIMIT_M + p["shoal_room_m"])
+    dn = np.clip(np.abs(N - p["shoal_north_m"]) - 0.5 * p["shoal_length_m"], 0.0, None)
+    s = _smoothstep(dn / rng.uniform(100.0, 200.0))
+    base = -p["base_depth_m"] + _smooth_noise(rng, N.shape, 3.0)
+    return top + (base - top) * s, np.where(leads, np.nan, -draft)
+
+
+KEEL_DRAFT_M = (8.0, 25.0)  # a keel's deepest draft (the first keel's is keel_max_draft_m)
+KEEL_WIDTH_M = (40.0, 100.0)  # a keel's width at the level ice
+KEEL_ANGLE_DEG = (-45.0, 45.0)
+KEEL_SPACING_M = 60.0  # least distance between two keels where they cross the route
+BOTTOM_RELIEF_M = 2.0  # pressure_ridges: bottom relief about its mean
+
+
+def _pressure_ridges(rng, p, g, N, E):
+    """Level ice of ``level_draft_m`` (1-4 m) +- 0.3 m with ``keels`` (2-6) pressure-ridge
+    keels, each a triangular cross-section 40-100 m wide, crossing the route between north 150
+    and 620 m (at least 60 m apart there) at -45..45 deg from east; the deepest keel's draft is
+    ``keel_max_draft_m`` (12-25 m), the others 8 m to that, each varying along its length
+    between 0.8 and 1 of its draft. The bottom lies ``under_keel_m`` (15-20 m) +- 2 m below
+    the depth limit under the deepest keel (its draft + 15 m): the vehicle there keeps at
+    least 13 m, more than the critical distance, to the bottom, while at the 20 m leg
+    altitude it would come within under_keel - 5 +- 2 m (8-17 m) of that keel: it must go
+    down under it. Near the start (north < 30 m) the bottom is a plain 70 m deep, rising to
+    the family's bottom by north 130 m. Route: north along east = 0 to 750 m."""
+    draft = np.clip(p["level_draft_m"] + _smooth_noise(rng, N.shape, 0.3), 0.5, None)
+    crossings = []
+    for k in range(p["keels"]):
+        for _ in range(1000):
+            n = rng.uniform(150.0, 620.0)
+            if all(abs(n - c) >= KEEL_SPACING_M for c in crossings):
+                break
+        crossings.append(n)
+        kd = p["keel_max_draft_m"] if k == 0 else rng.uniform(KEEL_DRAFT_M[0],
+                                                             p["keel_max_draft_m"])
+        along, across = _along_across(N, E, n, 0.0, rng.uniform(*KEEL_ANGLE_DEG))
+        vary = 0.9 + 0.1 * np.cos(2 * np.pi * along / rng.uniform(120.0, 400.0)
+                                  + (0.0 if k == 0 else rng.uniform(0, 2 * np.pi)))
+        half = 0.5 * rng.uniform(*KEEL_WIDTH_M)
+        draft = np.maximum(draft, kd * vary * np.clip(1.0 - np.abs(across) / half, 0.0, None))
+    mean = p["keel_max_draft_m"] + DEPTH_LIMIT_M + p["under_keel_m"]
+    bottom = -mean + _smooth_noise(rng, N.shape, BOTTOM_RELIEF_M)
+    s = _smoothstep((N - 30.0) / 100.0)
+    return -PRESSURE_RIDGES_START_PLAIN_M * (1 - s) + bottom * s, -draft
+
+
+PRESSURE_RIDGES_START_PLAIN_M = 70.0
+
+
+_HELDOUT_ROUTES = {
+    "seamount_field": ((0.0, 0.0), (350.0, 0.0), (750.0, 0.0)),
+    "ridge_low": ((0.0, 0.0), (350.0, 0.0), (750.0, 0.0)),
+    "ridge_high": ((0.0, 0.0), (800.0, 0.0)),
+    "canyon": ((0.0, 0.0), (350.0, 0.0), (750.0, 0.0)),
+    "wall_gap": ((0.0, 0.0), (800.0, 0.0)),
+    "dead_end": ((0.0, 0.0), (800.0, 0.0)),
+    "ice_keel_rising_bottom": ((0.0, 0.0), (350.0, 0.0), (750.0, 0.0)),
+    "ice_leads": ((0.0, 0.0), (350.0, 0.0), (750.0, 0.0)),
+    "pressure_ridges": ((0.0, 0.0), (350.0, 0.0), (750.0, 0.0)),
+}
+
+HELDOUT = {
+    f.name: f
+    for f in (
+        HeldOutFamily("seamount_field", _seamount_field,
+                      {"base_depth_m": (100.0, 150.0), "seamounts": (4, 9), "islets": (1, 3)},
+                      _HELDOUT_ROUTES["seamount_field"], 75.0, blocks=True),
+        HeldOutFamily("ridge_low", _ridge_low,
+                      {"base_depth_m": (110.0, 160.0), "crest_depth_m": (35.0, 60.0),
+                       "saddle_m": (0.0, 20.0), "ridge_north_m": (300.0, 450.0),
+                       "angle_deg": (-35.0, 35.0), "top_width_m": (10.0, 60.0),
+                       "flank_slope_deg": (30.0, 70.0)},
+                      _HELDOUT_ROUTES["ridge_low"], 87.0),
+        HeldOutFamily("ridge_high", _ridge_high,
+                      {"base_depth_m": (100.0, 150.0), "crest_m": (-8.0, 5.0),
+                       "ridge_north_m": (330.0, 450.0), "angle_deg": (-30.0, 30.0),
+                       "west_end_m": (120.0, 280.0), "east_end_m": (120.0, 280.0),
+                       "top_width_m": (10.0, 40.0), "flank_slope_deg": (40.0, 75.0)},
+                      _HELDOUT_ROUTES["ridge_high"], 77.0,
+                      extent=(-150.0, 950.0, -500.0, 500.0), blocks=True),
+        HeldOutFamily("canyon", _canyon,
+                      {"floor_depth_m": (90.0, 140.0), "width_m": (40.0, 80.0),
+                       "wall_top_m": (-8.0, 5.0), "wall_slope_deg": (60.0, 80.0),
+                       "canyon_south_m": (150.0, 250.0), "length_m": (250.0, 400.0),
+                       "offset_m": (-5.0, 5.0)},
+                      _HELDOUT_ROUTES["canyon"], 68.0, extent=(-150.0, 900.0, -300.0, 300.0),
+                      cell_m=5.0, blocks=True),
+        HeldOutFamily("wall_gap", _wall_gap,
+                      {"base_depth_m": (100.0, 150.0), "wall_top_m": (-8.0, 5.0),
+                       "thickness_m": (20.0, 60.0), "wall_slope_deg": (60.0, 85.0),
+                       "wall_north_m": (330.0, 450.0), "angle_deg": (-20.0, 20.0),
+                       "gap_width_m": (60.0, 120.0), "gap_east_m": (-150.0, 150.0)},
+                      _HELDOUT_ROUTES["wall_gap"], 77.0, blocks=True),
+        HeldOutFamily("dead_end", _dead_end,
+                      {"base_depth_m": (100.0, 150.0), "wall_top_m": (-8.0, 5.0),
+                       "thickness_m": (20.0, 50.0), "wall_slope_deg": (65.0, 85.0),
+                       "bay_width_m": (120.0, 200.0), "bay_depth_m": (150.0, 250.0),
+                       "mouth_north_m": (100.0, 200.0), "offset_m": (-20.0, 20.0)},
+                      _HELDOUT_ROUTES["dead_end"], 77.0,
+                      extent=(-150.0, 950.0, -500.0, 500.0), blocks=True),
+        HeldOutFamily("ice_keel_rising_bottom", _ice_keel_rising_bottom,
+                      {"base_depth_m": (100.0, 140.0), "level_draft_m": (1.0, 5.0),
+                       "keel_draft_m": (15.0, 30.0), "keel_north_m": (380.0, 450.0),
+                       "keel_width_m": (30.0, 70.0), "angle_deg": (-15.0, 15.0),
+                       "gap_m": (28.0, 34.0), "rise_length_m": (150.0, 250.0),
+                       "top_extra_m": (20.0, 60.0)},
+                      _HELDOUT_ROUTES["ice_keel_rising_bottom"], 77.0, has_ice=True),
+        HeldOutFamily("ice_leads", _ice_leads,
+                      {"base_depth_m": (70.0, 110.0), "floe_draft_m": (2.0, 8.0),
+                       "leads": (1, 4), "shoal_room_m": (14.0, 30.0),
+                       "shoal_north_m": (350.0, 450.0), "shoal_length_m": (60.0, 160.0)},
+                      _HELDOUT_ROUTES["ice_leads"], 47.0, has_ice=True),
+        HeldOutFamily("pressure_ridges", _pressure_ridges,
+                      {"level_draft_m": (1.0, 4.0), "keels": (2, 6),
+                       "keel_max_draft_m": (12.0, 25.0), "under_keel_m": (15.0, 20.0)},
+                      _HELDOUT_ROUTES["pressure_ridges"], 50.0, has_ice=True),
+    )
+}
+
+
+def generate_heldout(family: str, seed: int = 1, cell_m=None, extent=None, **params):
+    """(bottom, ice or None, the parameters used) of a held-out family."""
+    fam = HELDOUT[family]
+    rng = np.random.default_rng(seed)
+    p = _draw_params(rng, fam.ranges, params, family)
+    g = _empty(tuple(extent) if extent is not None else fam.extent,
+               float(cell_m) if cell_m is not None else fam.cell_m)
+    N, E = g.mesh()
+    z, ice = fam.build(rng, p, g, N, E)
+    bottom = Grid(np.asarray(z, float), g.cell_m, g.south_m, g.west_m)
+    ice_g = None if ice is None else Grid(np.asarray(ice, float), g.cell_m, g.south_m, g.west_m)
+    return bottom, ice_g, p
+
+
+def passable_mask(bottom: Grid, ice: Grid | None = None, hold_deepest_ice: bool = True,
+                  margin_m: float = PASS_MARGIN_M) -> np.ndarray:
+    """Cells where the vehicle can be by the thesis's rules: at some depth no shallower than
+    the depth limit (the ice underside, or the surface, + DEPTH_LIMIT_M) it is at least the
+    critical distance + the hull radius + margin_m from the bottom below, and no cell that
+    fails this lies closer than that distance horizontally. With hold_deepest_ice the depth
+    limit is the deepest ice of the grid everywhere (the CAS keeps the deepest ice it saw)."""
+    room = CRITICAL_M + HULL_RADIUS_M + margin_m
+    ceiling = np.zeros(bottom.z.shape)
+    if ice is not None:
+        draft = np.nan_to_num(-ice.z, nan=0.0)
+        ceiling = np.full(bottom.z.shape, draft.max()) if hold_deepest_ice else draft
+    blocked = -bottom.z < ceiling + DEPTH_LIMIT_M + room
+    r = int(math.ceil(room / bottom.cell_m))
+    grown = blocked.copy()
+    nr, nc = blocked.shape
+    for di in range(-r, r + 1):
+        for dj in range(-r, r + 1):
+            if (di, dj) == (0, 0) or math.hypot(di, dj) * bottom.cell_m > room:
+                continue
+            src = blocked[max(0, -di):nr - max(0, di), max(0, -dj):nc - max(0, dj)]
+            grown[max(0, di):nr - max(0, -di), max(0, dj):nc - max(0, -dj)] |= src
+    return ~grown
+
+
+def _cell(grid: Grid, north, east):
+    i = int(round((grid.north[0] - north) / grid.cell_m))
+    j = int(round((east - grid.west_m) / grid.cell_m))
+    return i, j
+
+
+def reachable(free: np.ndarray, grid: Grid, start) -> np.ndarray:
+    """Cells of ``free`` 8-connected to the cell of start (north, east)."""
+    seen = np.zeros_like(free)
+    i, j = _cell(grid, *start)
+    if not (0 <= i < free.shape[0] and 0 <= j < free.shape[1]) or not free[i, j]:
+        return seen
+    seen[i, j] = True
+    frontier = seen.copy()
+    while frontier.any():
+        grow = frontier.copy()
+        grow[1:, :] |= frontier[:-1, :]
+        grow[:-1, :] |= frontier[1:, :]
+        grow[:, 1:] |= frontier[:, :-1]
+        grow[:, :-1] |= frontier[:, 1:]
+        grow[1:, 1:] |= frontier[:-1, :-1]
+        grow[1:, :-1] |= frontier[:-1, 1:]
+        grow[:-1, 1:] |= frontier[1:, :-1]
+        grow[:-1, :-1] |= frontier[1:, 1:]
+        frontier = grow & free & ~seen
+        seen |= frontier
+    return seen
+
+
+def route_passable(bottom: Grid, ice: Grid | None, route, **kw) -> bool:
+    """A path by the thesis's rules (passable_mask) joins the start and every waypoint."""
+    reach = reachable(passable_mask(bottom, ice, **kw), bottom, route[0])
+    return all(reach[_cell(bottom, *pt)] for pt in route)
+
+
+def _heldout_bottom(family, seed=1, **kwargs):
+    return generate_heldout(family, seed, **kwargs)[0]
+
+
+for _name in HELDOUT:
+    FAMILIES[_name] = functools.partial(_heldout_bottom, _name)
+
+
 def generate(family: str, seed: int = 1, **kwargs) -> tuple[Grid, Grid | None]:
     """(bottom, ice or None) of a family. kwargs: cell_m, extent and the family's parameters;
     ice parameters prefixed ice_ (e.g. ice_draft_m), obstacles: a list for add_obstacles."""
     if family not in FAMILIES:
         raise ValueError(f"unknown terrain family {family!r} (one of {', '.join(FAMILIES)})")
     obstacles = kwargs.pop("obstacles", None)
+    if family in HELDOUT:
+        bottom, ice, _ = generate_heldout(family, seed, **kwargs)
+        return (add_obstacles(bottom, obstacles) if obstacles else bottom), ice
     common = {k: kwargs[k] for k in ("cell_m", "extent") if k in kwargs}
     ice_kw = {k[4:]: v for k, v in kwargs.items() if k.startswith("ice_")}
     own = {
@@ -421,7 +916,8 @@ def main(argv=None) -> int:
     )
     p.add_argument("files", nargs="*", help="grids for 'check'")
     p.add_argument("--seed", type=int, default=1, help="random seed (default 1)")
-    p.add_argument("--cell", type=float, default=10.0, help="cell size [m] (default 10)")
+    p.add_argument("--cell", type=float, default=None,
+                   help="cell size [m] (default: the family's, 10; canyon 5)")
     p.add_argument("--out", default=".", help="output folder (default .)")
     p.add_argument("--name", default=None, help="file name stem (default: the family)")
     a = p.parse_args(argv)
@@ -437,9 +933,10 @@ def main(argv=None) -> int:
         return 0
     if a.what not in FAMILIES:
         p.error(f"unknown family {a.what!r}")
-    res = generate_files(
-        {"family": a.what, "seed": a.seed, "cell_m": a.cell, "name": a.name or a.what}, a.out
-    )
+    block = {"family": a.what, "seed": a.seed, "name": a.name or a.what}
+    if a.cell is not None:
+        block["cell_m"] = a.cell
+    res = generate_files(block, a.out)
     for k in ("bottom", "ice"):
         if res[k]:
             print(json.dumps({"file": str(res[k]), **describe(read_asc(res[k]))}))
