@@ -14,6 +14,9 @@
 #   log: {process: "text"}            that process's log (logs/<process>.log) contains this
 #   min_reflexive: N                  at least N reflexive manoeuvres
 #   faulted_returns: N                at least N sonar returns changed by the faults
+#   nav_error_max_m: X                horizontal navigation error at most X m (navigation: ains)
+#   nav_vertical_error_max_m: X       vertical navigation error at most X m
+#   min_gate_resets: N                at least N gate-lockout resets of the filter (docs/navigation.md)
 # known_defect: "text"                the case misses its expectations that way today (an open
 #                                     defect): reported as such, "FIXED?" once it passes
 # runner: host (memq, one process) or processes (udpm, as on the bus); default processes.
@@ -135,6 +138,31 @@ cases:
     why: "a 5 deg heading error (0.087 rad): the vehicle flies off the true line, safely"
     faults: [{t_s: 10, target: nav_heading, kind: bias, value: 0.087}]
     expect: {completed: true}
+  # ---- navigation sensors (navigation: ains; docs/navigation.md) -------------------------
+  - name: dvl_lost_5_min
+    scenario: lawnmower_ains
+    runner: host
+    why: "no bottom track for 5 minutes: the filter dead-reckons on the IMU; the error grows, stays bounded"
+    faults: [{t_s: 60, target: dvl, kind: dropout, duration_s: 300}]
+    expect: {completed: true, no_reactions: true, nav_error_max_m: 5}
+  - name: gyro_bias_step_10_deg_per_h
+    scenario: lawnmower_ains
+    runner: host
+    why: "a gyro bias step 3,000 x the datasheet's: the attitude aiding is refused until the gate lockout re-opens the filter"
+    faults: [{t_s: 60, target: imu_gyro, kind: bias, value: 4.8e-5}]
+    expect: {completed: true, no_reactions: true, nav_error_max_m: 5, min_gate_resets: 1}
+  - name: gyro_bias_step_100_deg_per_h
+    scenario: lawnmower_ains
+    runner: host
+    why: "ten times that: the same recovery"
+    faults: [{t_s: 60, target: imu_gyro, kind: bias, value: 4.8e-4}]
+    expect: {completed: true, no_reactions: true, nav_error_max_m: 5, min_gate_resets: 1}
+  - name: depth_sensor_bias_2_m
+    scenario: lawnmower_ains
+    runner: host
+    why: "the pressure depth jumps 2 m: inconsistent with the DVL's vertical velocity; after the gate lockout the filter puts it in the sensor's bias"
+    faults: [{t_s: 60, target: depth_sensor, kind: bias, value: 2.0}]
+    expect: {completed: true, no_reactions: true, nav_error_max_m: 1, nav_vertical_error_max_m: 0.3, min_gate_resets: 1}
   - name: depth_bias_3_m_under_ice
     scenario: level_ice
     runner: host

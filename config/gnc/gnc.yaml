@@ -14,6 +14,7 @@ navigation:               # docs/navigation.md
     initial_velocity_sigma_mps: 0.1
     initial_attitude_sigma_deg: 0.5  # the launch pose's attitude (a surface alignment)
     gate_chi2_per_dof: 25.0          # aiding refused beyond NIS > 25 x its dimension (5 sigma)
+    gate_lockout_s: 5.0              # a source refused this long re-opens the states it observes
     max_imu_gap_s: 1.0               # IMU gaps longer than this are not bridged
   noise_std:                # ideal navigation only
     position_m: 0.0

@@ -389,6 +389,7 @@ class GncNode : public runtime::NodeBase {
     a.initial_velocity_sigma_mps = cfg_.ains.initial_velocity_sigma_mps;
     a.initial_attitude_sigma_rad = cfg_.ains.initial_attitude_sigma_rad;
     a.gate_chi2_per_dof = cfg_.ains.gate_chi2_per_dof;
+    a.gate_lockout_s = cfg_.ains.gate_lockout_s;
     a.max_imu_gap_s = cfg_.ains.max_imu_gap_s;
     try {
       ains_.emplace(a);
@@ -514,6 +515,14 @@ class GncNode : public runtime::NodeBase {
       }
       if (it->kind == 1) count(f.update_depth(it->z.x()), depth_updates_);
       if (it->kind == 2) count(f.update_attitude(it->z.x(), it->z.y(), it->z.z()), att_updates_);
+      if (f.gate_resets() != reported_resets_) {  // a gate lockout resolved (ains.hpp)
+        reported_resets_ = f.gate_resets();
+        static const char* const kWhat[] = {"DVL", "depth", "attitude"};
+        std::cerr << "gnc: t=" << f.state().t_s << " s: ains: " << kWhat[it->kind]
+                  << " refused by the gate for " << cfg_.ains.gate_lockout_s
+                  << " s: the states it observes re-opened (gate reset " << reported_resets_
+                  << ")\n";
+      }
     }
     pending_.erase(pending_.begin(), it);
   }
@@ -547,6 +556,7 @@ class GncNode : public runtime::NodeBase {
     s.depth_updates = depth_updates_;
     s.attitude_updates = att_updates_;
     s.rejected_updates = rejected_updates_ + imu_rejected_;
+    s.gate_resets = f.gate_resets();
     nav_status_->publish(s);
   }
 
@@ -596,6 +606,7 @@ class GncNode : public runtime::NodeBase {
   std::vector<Aiding> pending_;
   bool bottom_lock_ = false, nav_lost_ = false;
   double last_dvl_s_ = -1.0;
+  int reported_resets_ = 0;
   int32_t dvl_updates_ = 0, depth_updates_ = 0, att_updates_ = 0, rejected_updates_ = 0,
           imu_rejected_ = 0;
   runtime::Input<sonar_ranges_t>& sonar_;

@@ -38,13 +38,10 @@ void check_config(const AinsConfig& c) {
   for (double x : v)
     if (!std::isfinite(x) || x < 0.0)
       throw std::invalid_argument("ains: every noise figure must be finite and >= 0");
-  const double pos[] = {s.dvl_noise_sigma_mps,
-                        s.depth_noise_sigma_m,
-                        s.roll_pitch_noise_sigma_rad,
-                        s.heading_noise_sigma_rad,
-                        c.gravity_mps2,
-                        c.gate_chi2_per_dof,
-                        c.max_imu_gap_s};
+  const double pos[] = {
+      s.dvl_noise_sigma_mps,     s.depth_noise_sigma_m, s.roll_pitch_noise_sigma_rad,
+      s.heading_noise_sigma_rad, c.gravity_mps2,        c.gate_chi2_per_dof,
+      c.gate_lockout_s,          c.max_imu_gap_s};
   for (double x : pos)
     if (!std::isfinite(x) || x <= 0.0)
       throw std::invalid_argument(
@@ -80,6 +77,10 @@ void Ains::initialise(double t_s, const Eigen::Vector3d& position_ned_m,
   x_.velocity_ned_mps = velocity_ned_mps;
   x_.rotation_body_to_ned = math::rotation_body_to_ned(euler_rad.x(), euler_rad.y(), euler_rad.z());
   p_.setZero();
+  for (int i = 0; i < kAidingSources; ++i) {
+    gated_since_s_[i] = -1.0;
+    accepted_s_[i] = t_s;
+  }
   const auto i3 = Eigen::Matrix3d::Identity();
   const double sp = cfg_.initial_position_sigma_m, sv = cfg_.initial_velocity_sigma_mps;
   p_.block<3, 3>(kPos, kPos) = sp * sp * i3;
@@ -169,14 +170,22 @@ bool Ains::propagate(const Eigen::Vector3d& rate_m, const Eigen::Vector3d& force
 }
 
 template <int M>
-AidingResult Ains::update(const Eigen::Matrix<double, M, 1>& y,
+AidingResult Ains::update(AidingSource src, const Eigen::Matrix<double, M, 1>& y,
                           const Eigen::Matrix<double, M, kAinsStates>& h,
                           const Eigen::Matrix<double, M, M>& r) {
-  const Eigen::Matrix<double, M, M> s = h * p_ * h.transpose() + r;
-  const Eigen::Matrix<double, M, M> s_inv = s.inverse();
+  const int i = static_cast<int>(src);
+  Eigen::Matrix<double, M, M> s_inv = (h * p_ * h.transpose() + r).inverse();
   last_nis_ = y.dot(s_inv * y);
   if (!std::isfinite(last_nis_)) return AidingResult::kBadInput;
-  if (last_nis_ > cfg_.gate_chi2_per_dof * M) return AidingResult::kGated;
+  if (last_nis_ > cfg_.gate_chi2_per_dof * M) {
+    if (gated_since_s_[i] < 0.0) gated_since_s_[i] = x_.t_s;
+    if (x_.t_s - gated_since_s_[i] < cfg_.gate_lockout_s) return AidingResult::kGated;
+    reopen<M>(src, y, h);  // locked out: the filter, not the sensor, is likely wrong
+    s_inv = (h * p_ * h.transpose() + r).inverse();
+    if (y.dot(s_inv * y) > cfg_.gate_chi2_per_dof * M) return AidingResult::kGated;
+  }
+  gated_since_s_[i] = -1.0;
+  accepted_s_[i] = x_.t_s;
   const Eigen::Matrix<double, kAinsStates, M> k = p_ * h.transpose() * s_inv;
   // Joseph form: stays symmetric positive definite with the wide range of variances here.
   const AinsMatrix ikh = AinsMatrix::Identity() - k * h;
@@ -184,6 +193,32 @@ AidingResult Ains::update(const Eigen::Matrix<double, M, 1>& y,
   p_ = 0.5 * (p_ + p_.transpose());
   inject(k * y);
   return AidingResult::kAccepted;
+}
+
+// Gate lockout of one source: the error that explains its innovation, with twice its size as
+// the new 1-sigma of the states the source observes, and of the bias that would have built
+// that error up since the source's last accepted update (innovation / elapsed time).
+template <int M>
+void Ains::reopen(AidingSource src, const Eigen::Matrix<double, M, 1>& y,
+                  const Eigen::Matrix<double, M, kAinsStates>& h) {
+  const double since_s = std::max(x_.t_s - accepted_s_[static_cast<int>(src)], cfg_.gate_lockout_s);
+  const auto add = [&](int at, int n, double sigma) {
+    for (int j = 0; j < n; ++j) p_(at + j, at + j) += sigma * sigma;
+  };
+  if constexpr (M == 3) {
+    if (src == AidingSource::kAttitude) {  // dtheta = H_att^-1 y (Euler -> NED rotation)
+      const double e = 2.0 * (h.template block<3, 3>(0, kAtt).inverse() * y).norm();
+      add(kAtt, 3, e);
+      add(kGyroBias, 3, e / since_s);
+    } else {  // DVL: a body velocity error, from velocity or accelerometer bias
+      const double e = 2.0 * y.norm();
+      add(kVel, 3, e);
+      add(kAccelBias, 3, e / since_s);
+    }
+  } else {  // depth: the DVL's vertical velocity holds the depth, so the sensor's bias
+    add(kDepthBias, 1, 2.0 * y.norm());
+  }
+  ++gate_resets_[static_cast<int>(src)];
 }
 
 void Ains::inject(const AinsVector& dx) {
@@ -216,7 +251,7 @@ AidingResult Ains::update_dvl(const Eigen::Vector3d& z) {
   h.block<3, 1>(0, kDvlScale) = v_dvl;
   const Eigen::Matrix3d r =
       s.dvl_noise_sigma_mps * s.dvl_noise_sigma_mps * Eigen::Matrix3d::Identity();
-  return update<3>(z - k * v_dvl, h, r);
+  return update<3>(AidingSource::kDvl, z - k * v_dvl, h, r);
 }
 
 AidingResult Ains::update_depth(double z) {
@@ -227,7 +262,7 @@ AidingResult Ains::update_depth(double z) {
   Eigen::Matrix<double, 1, 1> y, r;
   y(0) = z - (x_.position_ned_m.z() + x_.depth_bias_m);
   r(0) = cfg_.sensors.depth_noise_sigma_m * cfg_.sensors.depth_noise_sigma_m;
-  return update<1>(y, h, r);
+  return update<1>(AidingSource::kDepth, y, h, r);
 }
 
 AidingResult Ains::update_attitude(double roll, double pitch, double heading) {
@@ -244,7 +279,7 @@ AidingResult Ains::update_attitude(double roll, double pitch, double heading) {
   Eigen::Matrix3d r = Eigen::Matrix3d::Zero();
   r(0, 0) = r(1, 1) = s.roll_pitch_noise_sigma_rad * s.roll_pitch_noise_sigma_rad;
   r(2, 2) = s.heading_noise_sigma_rad * s.heading_noise_sigma_rad;
-  return update<3>(y, h, r);
+  return update<3>(AidingSource::kAttitude, y, h, r);
 }
 
 NavState Ains::nav_state(double ahead_s) const {

@@ -47,13 +47,15 @@ GncConfig parse_gnc_config(const config::Node& root) {
                             : NavigationMode::kIdeal;
     if (auto a = nav->maybe_child("ains")) {
       a->only_keys({"initial_position_sigma_m", "initial_velocity_sigma_mps",
-                    "initial_attitude_sigma_deg", "gate_chi2_per_dof", "max_imu_gap_s"});
+                    "initial_attitude_sigma_deg", "gate_chi2_per_dof", "gate_lockout_s",
+                    "max_imu_gap_s"});
       c.ains.initial_attitude_sigma_rad =
           a->number_or("initial_attitude_sigma_deg", 0.5, 0.0, 90.0) * kDeg;
       c.ains.initial_position_sigma_m = a->number_or("initial_position_sigma_m", 0.5, 0.0, 1e4);
       c.ains.initial_velocity_sigma_mps =
           a->number_or("initial_velocity_sigma_mps", 0.1, 0.0, 10.0);
       c.ains.gate_chi2_per_dof = a->number_or("gate_chi2_per_dof", 25.0, 1.0, 1e6);
+      c.ains.gate_lockout_s = a->number_or("gate_lockout_s", 5.0, 0.1, 3600.0);
       c.ains.max_imu_gap_s = a->number_or("max_imu_gap_s", 1.0, 0.02, 60.0);
     }
     if (auto s = nav->maybe_child("noise_std")) c.navigation.noise_std = nav_errors(*s, true);

@@ -111,9 +111,13 @@ double chi2_quantile(double dof, double z) {
 
 // One run of the emulator and the filter over the truth. dvl_off: [from, to) s without DVL.
 // Calls at(k, filter) after each tick's aiding.
-template <class At>
+struct NoImuFault {
+  void operator()(double, Vector3d&, Vector3d&) const {}
+};
+
+template <class At, class ImuFault = NoImuFault>
 void fly(const std::vector<NavTruth>& truth, const vehicle::NavSensorSpec& spec, uint64_t seed,
-         double dvl_off_from_s, double dvl_off_to_s, At at) {
+         double dvl_off_from_s, double dvl_off_to_s, At at, ImuFault imu_fault = {}) {
   sensors::NavSensors sens(spec, seed);
   gnc::Ains f(tuned(spec));
   const world::World bottom = world::World::flat(200.0, std::nullopt, 5000.0, 50.0);
@@ -131,9 +135,11 @@ void fly(const std::vector<NavTruth>& truth, const vehicle::NavSensorSpec& spec,
                       cfg.initial_velocity_sigma_mps * Vector3d(n01(rng), n01(rng), n01(rng));
   f.initialise(0.0, p0, v0, Vector3d(att.roll_rad, att.pitch_rad, att.heading_rad));
   for (size_t k = 1; k < truth.size(); ++k) {
-    for (const auto& s : sens.imu(truth[k - 1], truth[k]))
-      ASSERT_TRUE(f.propagate(s.angular_rate_radps, s.specific_force_mps2, s.period_s));
     const double t = 1e-6 * static_cast<double>(truth[k].utime_us);
+    for (auto s : sens.imu(truth[k - 1], truth[k])) {
+      imu_fault(t, s.angular_rate_radps, s.specific_force_mps2);
+      ASSERT_TRUE(f.propagate(s.angular_rate_radps, s.specific_force_mps2, s.period_s));
+    }
     if (k % 10 == 0) {
       const auto d = sens.dvl(truth[k], bottom);
       if (d.status == sensors::DvlStatus::kBottomLock &&
@@ -277,4 +283,83 @@ TEST(Ains, BadInputIsRefusedAndOutliersAreGated) {
   gnc::AinsConfig bad = tuned(spec);
   bad.sensors.dvl_noise_sigma_mps = -1.0;
   EXPECT_THROW(gnc::Ains{bad}, std::invalid_argument);
+}
+
+// A bias step far beyond the datasheet's (a sensor fault the filter's model does not cover):
+// the filter believes its attitude to microradians, so without the gate-lockout reset the
+// innovation outgrows the gate, every aiding update is refused and the estimate runs away
+// (kilometres in minutes on the node). With it the source re-opens, the bias is learned and
+// the error stays bounded. The class: gyro steps of 10 to 100 deg/h (3,000 to 30,000 x the
+// datasheet's 0.003 deg/h), on every axis or one, and a 5 mg accelerometer step. (A heading-only
+// step of 10 deg/h stays within the gate: the heading sensor's noise is 10 x roll's.)
+struct BiasStep {
+  const char* name;
+  Vector3d gyro_radps;
+  Vector3d accel_mps2;
+};
+
+class AinsBiasStep : public ::testing::TestWithParam<BiasStep> {};
+
+TEST_P(AinsBiasStep, GateLockoutReopensTheFilterAndTheErrorStaysBounded) {
+  const BiasStep step = GetParam();
+  const auto truth = trajectory(400.0);
+  const vehicle::NavSensorSpec spec = repo_spec();
+  double err_max = 0.0, gyro_est_err = 0.0;
+  int resets = 0;
+  fly(
+      truth, spec, 3, -1.0, -1.0,
+      [&](size_t k, const gnc::Ains& f) {
+        err_max = std::max(err_max, pva_error(f, truth[k]).head<2>().norm());
+        resets = f.gate_resets();
+        if (k + 1 == truth.size())
+          gyro_est_err = (f.state().gyro_bias_radps - step.gyro_radps).norm();
+      },
+      [&](double t, Vector3d& w, Vector3d& a) {
+        if (t >= 60.0) {
+          w += step.gyro_radps;
+          a += step.accel_mps2;
+        }
+      });
+  EXPECT_GE(resets, 1) << step.name;  // the lockout happened and was resolved
+  EXPECT_LT(err_max, 5.0) << step.name;
+  if (step.gyro_radps.norm() > 0.0) EXPECT_LT(gyro_est_err, 0.2 * step.gyro_radps.norm());
+  std::printf("%s: %d gate resets, horizontal error max %.2f m\n", step.name, resets, err_max);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Steps, AinsBiasStep,
+    ::testing::Values(BiasStep{"gyro_xyz_10_deg_per_h", {4.8e-5, 4.8e-5, 4.8e-5}, Vector3d::Zero()},
+                      BiasStep{
+                          "gyro_xyz_40_deg_per_h", {1.1e-4, -1.1e-4, 1.1e-4}, Vector3d::Zero()},
+                      BiasStep{"gyro_x_100_deg_per_h", {4.8e-4, 0, 0}, Vector3d::Zero()},
+                      BiasStep{"accel_x_5_mg", Vector3d::Zero(), {0.05, 0, 0}}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+TEST(Ains, NoGateResetOnAFaultFreeRunNorForABriefOutlier) {
+  // The lockout must not fire on the filter's normal life, nor on a 1 s burst of outliers.
+  const auto truth = trajectory(300.0);
+  const vehicle::NavSensorSpec spec = repo_spec();
+  int resets = -1;
+  fly(truth, spec, 4, -1.0, -1.0, [&](size_t, const gnc::Ains& f) { resets = f.gate_resets(); });
+  EXPECT_EQ(resets, 0);
+  gnc::Ains f(tuned(spec));
+  f.initialise(0.0, Vector3d(0, 0, 100), Vector3d(2, 0, 0), Vector3d::Zero());
+  // 10 Hz DVL: 4 s of 1 m/s jumps (all refused, shorter than the 5 s lockout), then good.
+  for (int i = 0; i < 100; ++i) {
+    for (int j = 0; j < 10; ++j)
+      ASSERT_TRUE(f.propagate(Vector3d::Zero(), Vector3d(0, 0, -vehicle::kNavGravityMps2), 0.01));
+    const bool outlier = i >= 20 && i < 60;
+    EXPECT_EQ(f.update_dvl(Vector3d(outlier ? 3.0 : 2.0, 0.0, 0.0)),
+              outlier ? gnc::AidingResult::kGated : gnc::AidingResult::kAccepted)
+        << i;
+  }
+  EXPECT_EQ(f.gate_resets(), 0);
+  // The same jumps for 6 s: past the lockout the source re-opens once.
+  for (int i = 0; i < 60; ++i) {
+    for (int j = 0; j < 10; ++j)
+      ASSERT_TRUE(f.propagate(Vector3d::Zero(), Vector3d(0, 0, -vehicle::kNavGravityMps2), 0.01));
+    f.update_dvl(Vector3d(3.0, 0.0, 0.0));
+  }
+  EXPECT_EQ(f.gate_resets(gnc::AidingSource::kDvl), 1);
+  EXPECT_EQ(f.gate_resets(gnc::AidingSource::kAttitude), 0);
 }

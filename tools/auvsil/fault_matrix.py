@@ -34,7 +34,8 @@ SIL = REPO / "tools" / "sil.sh"
 SCENARIOS = REPO / "config" / "scenarios"
 CASE_KEYS = {"name", "scenario", "why", "faults", "expect", "runner", "known_defect"}
 EXPECT_KEYS = {"completed", "contact", "breach", "reactions", "no_reactions", "stop_reason",
-               "log", "min_reflexive", "faulted_returns"}
+               "log", "min_reflexive", "faulted_returns", "nav_error_max_m",
+               "nav_vertical_error_max_m", "min_gate_resets"}
 
 
 class SpecError(ValueError):
@@ -106,6 +107,19 @@ def judge(case: dict, m: dict | None, out: Path) -> list[str]:
     if "min_reflexive" in e and (m.get("reflexive_count") or 0) < e["min_reflexive"]:
         miss.append(f"{m.get('reflexive_count')} reflexive manoeuvres, expected >= "
                     f"{e['min_reflexive']}")
+    if "nav_error_max_m" in e:
+        err = m.get("nav_horizontal_error_max_m")
+        if err is None or err > e["nav_error_max_m"]:
+            miss.append(f"horizontal navigation error up to {err} m, expected <= "
+                        f"{e['nav_error_max_m']} m")
+    if "nav_vertical_error_max_m" in e:
+        err = m.get("nav_vertical_error_max_m")
+        if err is None or err > e["nav_vertical_error_max_m"]:
+            miss.append(f"vertical navigation error up to {err} m, expected <= "
+                        f"{e['nav_vertical_error_max_m']} m")
+    if "min_gate_resets" in e and (m.get("nav_gate_resets") or 0) < e["min_gate_resets"]:
+        miss.append(f"{m.get('nav_gate_resets')} navigation gate resets, expected >= "
+                    f"{e['min_gate_resets']}")
     if "faulted_returns" in e and (m.get("sonar_faulted_returns") or 0) < e["faulted_returns"]:
         miss.append(f"{m.get('sonar_faulted_returns')} faulted sonar returns, expected >= "
                     f"{e['faulted_returns']}")
@@ -168,6 +182,12 @@ def _expect_text(e: dict) -> str:
         words.append("no reaction")
     if "min_reflexive" in e:
         words.append(f">= {e['min_reflexive']} reflexive")
+    if "nav_error_max_m" in e:
+        words.append(f"nav error <= {e['nav_error_max_m']:g} m")
+    if "nav_vertical_error_max_m" in e:
+        words.append(f"vertical nav error <= {e['nav_vertical_error_max_m']:g} m")
+    if "min_gate_resets" in e:
+        words.append(f">= {e['min_gate_resets']} nav gate reset")
     return ", ".join(words)
 
 

@@ -515,7 +515,7 @@ def nav_metrics(log: Log) -> dict:
             "nav_horizontal_max_error_per_distance", "nav_vertical_drift_per_distance",
             "nav_nees_mean", "nav_nees_in_bounds_fraction", "nav_nees_above_fraction",
             "nav_horizontal_sigma3_max_m", "nav_within_3sigma_fraction", "nav_dvl_outage_max_s",
-            "nav_dvl_updates", "nav_rejected_updates")
+            "nav_dvl_updates", "nav_rejected_updates", "nav_gate_resets")
     m.update({k: None for k in keys})
     err = nav_errors(log)
     if err is None or not len(err["t_s"]):
@@ -549,6 +549,7 @@ def nav_metrics(log: Log) -> dict:
         m["nav_dvl_outage_max_s"] = _f(np.max(ns["since_dvl_s"]))
         m["nav_dvl_updates"] = int(ns["dvl_updates"][-1])
         m["nav_rejected_updates"] = int(ns["rejected_updates"][-1])
+        m["nav_gate_resets"] = int(ns["gate_resets"][-1])
     return m
 
 

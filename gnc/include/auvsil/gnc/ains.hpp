@@ -69,8 +69,18 @@ struct AinsConfig {
   // Innovation gate: a measurement whose normalised innovation squared exceeds
   // gate_chi2_per_dof x its dimension is refused (counted).
   double gate_chi2_per_dof = 25.0;
+  // Gate lockout: an aiding source whose every update has been refused by the gate for this
+  // long while it keeps arriving is taken to show the filter's own error (a sensor fault the
+  // model does not cover, e.g. a gyro bias step far beyond the datasheet's): the states it
+  // observes get the variance its innovation implies, the update is taken, and the reset is
+  // counted (gate_resets). Without it the filter trusts its drifting estimate for ever.
+  double gate_lockout_s = 5.0;
   double max_imu_gap_s = 1.0;  // a longer gap in the IMU samples is refused, not bridged
 };
+
+// The aiding sources (gate lockout bookkeeping and counts).
+enum class AidingSource : int { kDvl = 0, kDepth = 1, kAttitude = 2 };
+inline constexpr int kAidingSources = 3;
 
 struct AinsState {
   double t_s = 0.0;
@@ -122,12 +132,18 @@ class Ains {
   NavState nav_state(double ahead_s) const;
   // Normalised innovation squared of the last update (accepted or not).
   double last_nis() const { return last_nis_; }
+  // Gate lockouts resolved so far (covariance re-opened), per source and in all.
+  int gate_resets(AidingSource src) const { return gate_resets_[static_cast<int>(src)]; }
+  int gate_resets() const { return gate_resets_[0] + gate_resets_[1] + gate_resets_[2]; }
 
  private:
   template <int M>
-  AidingResult update(const Eigen::Matrix<double, M, 1>& innovation,
+  AidingResult update(AidingSource src, const Eigen::Matrix<double, M, 1>& innovation,
                       const Eigen::Matrix<double, M, kAinsStates>& h,
                       const Eigen::Matrix<double, M, M>& r);
+  template <int M>
+  void reopen(AidingSource src, const Eigen::Matrix<double, M, 1>& innovation,
+              const Eigen::Matrix<double, M, kAinsStates>& h);
   void inject(const AinsVector& dx);
 
   AinsConfig cfg_;
@@ -138,6 +154,11 @@ class Ains {
   Eigen::Vector3d force_ = Eigen::Vector3d::Zero();
   double last_nis_ = 0.0;
   int64_t steps_ = 0;
+  // Per source: start of the current run of gated updates (-1: none), the last accepted
+  // update's time, and the lockouts resolved.
+  double gated_since_s_[kAidingSources] = {-1.0, -1.0, -1.0};
+  double accepted_s_[kAidingSources] = {0.0, 0.0, 0.0};
+  int gate_resets_[kAidingSources] = {0, 0, 0};
 };
 
 // Small-rotation exponential (rotation vector [rad] -> rotation matrix).

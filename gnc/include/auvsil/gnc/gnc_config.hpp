@@ -26,6 +26,7 @@ struct AinsTuning {
   double initial_velocity_sigma_mps = 0.1;
   double initial_attitude_sigma_rad = 0.0087;  // 0.5 deg
   double gate_chi2_per_dof = 25.0;
+  double gate_lockout_s = 5.0;  // AinsConfig::gate_lockout_s
   double max_imu_gap_s = 1.0;
 };
 
