@@ -17,6 +17,11 @@ if(_plant_world_src)
   target_compile_definitions(auvsil_plant_lib PUBLIC AUVSIL_PLANT_HAS_WORLD=1)
 endif()
 
+# The program side of open-loop runs: the inputs file read from disk (the library above
+# opens no files).
+add_library(auvsil_plant_files STATIC src/open_loop_file.cpp)
+target_link_libraries(auvsil_plant_files PUBLIC auvsil_plant_lib auvsil_config)
+
 # The node (library for in-process hosts and tests) and its binary; open-loop runs work
 # without the runtime.
 set(_plant_node OFF)
@@ -27,7 +32,7 @@ if(TARGET auvsil_runtime AND TARGET auvsil_world_scenario AND _plant_world_src)
                                                  auvsil_world_scenario)
 endif()
 add_executable(auvsil_plant src/main.cpp)
-target_link_libraries(auvsil_plant PRIVATE auvsil_plant_lib)
+target_link_libraries(auvsil_plant PRIVATE auvsil_plant_lib auvsil_plant_files)
 if(_plant_node)
   target_link_libraries(auvsil_plant PRIVATE auvsil_plant_node)
   target_compile_definitions(auvsil_plant PRIVATE AUVSIL_PLANT_NODE=1)

@@ -9,6 +9,7 @@
 
 #include "auvsil/config/scenario.hpp"
 #include "auvsil/plant/open_loop.hpp"
+#include "auvsil/plant/open_loop_file.hpp"
 #include "auvsil/vehicle/params_yaml.hpp"
 
 #ifdef AUVSIL_PLANT_NODE

@@ -15,11 +15,6 @@ namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 }
 
-OpenLoopInputs load_open_loop_inputs(const std::string& path) {
-  const config::Node doc = config::Node::load_file(path);
-  return parse_open_loop_inputs(doc.yaml(), path);
-}
-
 OpenLoopInputs parse_open_loop_inputs(const YAML::Node& yaml, const std::string& file) {
   const config::Node doc(yaml, file);
   doc.only_keys({"initial", "steps", "vehicle"});

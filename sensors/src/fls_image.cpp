@@ -11,7 +11,6 @@
 
 #include "auvsil/math/rotation.hpp"
 #include "auvsil/runtime/errors.hpp"
-#include "auvsil/sonar_image_t.hpp"
 
 namespace auvsil::sensors {
 namespace {
@@ -287,21 +286,20 @@ void FlsImager::render(const world::World& world, const Pose& pose, uint64_t key
     out.png.clear();
 }
 
-void FlsImager::to_message(const FlsImage& img, sonar_image_t& msg) const {
-  msg.fls_configuration = static_cast<int8_t>(sonar_.fls.configuration);
-  msg.min_range_m = cfg_.min_range_m;
-  msg.max_range_m = sonar_.max_range_m;
-  msg.fov_rad = sonar_.fls.fov_rad;
-  msg.n_beams = kFlsBeams;
-  msg.n_range_bins = cfg_.range_bins;
-  msg.width_px = cfg_.width_px;
-  msg.height_px = cfg_.height_px;
-  msg.metres_per_px = m_per_px_;
-  msg.apex_x_px = apex_x_;
-  msg.apex_y_px = apex_y_;
-  msg.encoding = polar_message() ? "png-polar" : "png";
-  msg.data = polar_message() ? img.polar_png : img.png;
-  msg.n_bytes = static_cast<int32_t>(msg.data.size());
+FlsImageGeometry FlsImager::geometry() const {
+  FlsImageGeometry g;
+  g.fls_configuration = sonar_.fls.configuration;
+  g.min_range_m = cfg_.min_range_m;
+  g.max_range_m = sonar_.max_range_m;
+  g.fov_rad = sonar_.fls.fov_rad;
+  g.n_beams = kFlsBeams;
+  g.n_range_bins = cfg_.range_bins;
+  g.width_px = cfg_.width_px;
+  g.height_px = cfg_.height_px;
+  g.metres_per_px = m_per_px_;
+  g.apex_x_px = apex_x_;
+  g.apex_y_px = apex_y_;
+  return g;
 }
 
 }  // namespace auvsil::sensors

@@ -8,8 +8,6 @@
 
 #include "auvsil/math/rotation.hpp"
 #include "auvsil/runtime/errors.hpp"
-#include "auvsil/sonar_ranges_t.hpp"
-#include "auvsil/sonar_truth_t.hpp"
 
 namespace auvsil::sensors {
 namespace {
@@ -227,15 +225,6 @@ SonarReadings SonarModel::measure(const world::World& world, const Pose& pose,
 }
 
 namespace {
-int8_t status_of(ReturnKind k) {
-  if (k == ReturnKind::kInvalid) return sonar_ranges_t::STATUS_INVALID;
-  return is_echo(k) ? sonar_ranges_t::STATUS_VALID : sonar_ranges_t::STATUS_NO_ECHO;
-}
-int8_t hit_of(ReturnKind k) {
-  if (k == ReturnKind::kBottom) return sonar_truth_t::HIT_BOTTOM;
-  return k == ReturnKind::kIce ? sonar_truth_t::HIT_ICE : sonar_truth_t::HIT_NONE;
-}
-
 // One fault on one measured return (r) of a sonar with range rmax.
 void fault_return(const faults::Fault& f, int64_t t_us, uint64_t index, double rmax, Return& r) {
   using faults::Kind;
@@ -302,44 +291,6 @@ void apply_faults(const faults::Schedule& schedule, int64_t t_us, SonarReadings&
       ++s.faulted_returns;
     }
   }
-}
-
-void to_message(const SonarReadings& s, sonar_ranges_t& msg) {
-  msg.max_range_m = s.max_range_m;
-  msg.vertical_altimeter_m = s.vertical_altimeter.range_m;
-  msg.vertical_altimeter_status = status_of(s.vertical_altimeter.kind);
-  msg.forward_altimeter_m = s.forward_altimeter.range_m;
-  msg.forward_altimeter_status = status_of(s.forward_altimeter.kind);
-  msg.sss_port_m = s.sss_port.range_m;
-  msg.sss_port_status = status_of(s.sss_port.kind);
-  msg.sss_starboard_m = s.sss_starboard.range_m;
-  msg.sss_starboard_status = status_of(s.sss_starboard.kind);
-  msg.fls_configuration = static_cast<int8_t>(s.fls_configuration);
-  for (int b = 0; b < kFlsBeams; ++b) {
-    msg.fls_m[b] = s.fls[b].range_m;
-    msg.fls_status[b] = status_of(s.fls[b].kind);
-    msg.fls_beam_angle_rad[b] = s.fls_beam_angle_rad[b];
-  }
-}
-
-void to_truth_message(const SonarReadings& s, sonar_truth_t& msg) {
-  const SonarReturns& t = s.truth;
-  msg.max_range_m = s.max_range_m;
-  msg.vertical_altimeter_m = t.vertical_altimeter.range_m;
-  msg.vertical_altimeter_hit = hit_of(t.vertical_altimeter.kind);
-  msg.forward_altimeter_m = t.forward_altimeter.range_m;
-  msg.forward_altimeter_hit = hit_of(t.forward_altimeter.kind);
-  msg.sss_port_m = t.sss_port.range_m;
-  msg.sss_port_hit = hit_of(t.sss_port.kind);
-  msg.sss_starboard_m = t.sss_starboard.range_m;
-  msg.sss_starboard_hit = hit_of(t.sss_starboard.kind);
-  for (int b = 0; b < kFlsBeams; ++b) {
-    msg.fls_m[b] = t.fls[b].range_m;
-    msg.fls_hit[b] = hit_of(t.fls[b].kind);
-  }
-  msg.faulted_returns = s.faulted_returns;
-  msg.noise_dropouts = s.noise_dropouts;
-  msg.spurious_echoes = s.spurious_echoes;
 }
 
 }  // namespace auvsil::sensors

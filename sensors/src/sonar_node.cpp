@@ -9,6 +9,7 @@
 #include "auvsil/config/scenario.hpp"
 #include "auvsil/sensors/fls_image.hpp"
 #include "auvsil/sensors/sonar.hpp"
+#include "auvsil/sensors/sonar_wire.hpp"
 #include "auvsil/sonar_image_t.hpp"
 #include "auvsil/sonar_ranges_t.hpp"
 #include "auvsil/sonar_truth_t.hpp"
@@ -143,7 +144,7 @@ class SonarNode : public runtime::NodeBase {
         imager_->levels(*world_, *pose, key, img_);
       if (imager_->polar_message()) imager_->encode_polar(img_);
       sonar_image_t im{};
-      imager_->to_message(img_, im);
+      to_message(*imager_, img_, im);
       image_.publish(im);
       if (!frames_dir_.empty()) {
         char name[64];

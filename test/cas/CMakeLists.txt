@@ -6,6 +6,7 @@ add_executable(test_cas
   test_modes.cpp
   test_mode_logic.cpp
   test_params.cpp
+  test_params_defaults.cpp
   test_noise_robustness.cpp)
 target_link_libraries(test_cas PRIVATE auvsil_cas_lib auvsil_cas_config GTest::gtest_main)
 target_compile_definitions(test_cas PRIVATE AUVSIL_CAS_YAML="${PROJECT_SOURCE_DIR}/config/cas/cas.yaml")

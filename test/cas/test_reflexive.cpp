@@ -38,7 +38,8 @@ TEST(PitchRateTrigger, Eq10_2_1And10_2_2) {
 TEST(PitchRateTrigger, RadiusFromPitchRateSpeedAndLag) {
   CasParams p;
   EXPECT_NEAR(p.pitch_radius_m(2.05), 30.0, 0.1);  // the thesis's 30 m, derived
-  EXPECT_NEAR(p.pitch_radius_m(2.05), 2.05 / 0.096 + 2.05 * 4.2, 1e-12);
+  // u / q_max + u * lag with cas.yaml's 5.5 deg/s (0.096 rad/s) and 4.2 s.
+  EXPECT_NEAR(p.pitch_radius_m(2.05), 2.05 / (5.5 * kDeg) + 2.05 * 4.2, 1e-12);
   p.max_pitch_rate_radps = 0.05;
   EXPECT_GT(p.pitch_radius_m(2.05), 45.0);  // a sluggish vehicle needs more room
 }

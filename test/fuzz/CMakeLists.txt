@@ -3,7 +3,7 @@
 # into replay_<name>, and ctest fuzz_replay_<name> runs it over test/fuzz/corpus/<name>.
 set(_fuzz_targets asc yaml fault_log messages)
 set(_fuzz_libs_asc auvsil_world)
-set(_fuzz_libs_yaml auvsil_plant_node auvsil_sonar_node auvsil_navsensors_node auvsil_gnc_node
+set(_fuzz_libs_yaml auvsil_plant_node auvsil_plant_files auvsil_sonar_node auvsil_navsensors_node auvsil_gnc_node
                     auvsil_cas_node)
 set(_fuzz_libs_fault_log auvsil_runtime)
 set(_fuzz_libs_messages ${_fuzz_libs_yaml})

@@ -21,7 +21,7 @@
 #include "auvsil/config/scenario.hpp"
 #include "auvsil/gnc/gnc_config.hpp"
 #include "auvsil/gnc/gnc_node.hpp"
-#include "auvsil/plant/open_loop.hpp"
+#include "auvsil/plant/open_loop_file.hpp"
 #include "auvsil/plant/plant_node.hpp"
 #include "auvsil/runtime/errors.hpp"
 #include "auvsil/sensors/nav_sensors_node.hpp"

@@ -2,10 +2,10 @@ add_executable(test_gnc_units test_gnc_units.cpp)
 target_link_libraries(test_gnc_units PRIVATE auvsil_gnc_lib GTest::gtest_main)
 gtest_discover_tests(test_gnc_units)
 
-if(TARGET auvsil_gnc_node AND TARGET auvsil_sonar_lib)
+if(TARGET auvsil_gnc_node AND TARGET auvsil_sonar_wire)
   add_executable(test_gnc_node test_gnc_node.cpp)
   target_link_libraries(test_gnc_node PRIVATE auvsil_gnc_node auvsil_plant_lib
-                                              auvsil_sonar_lib GTest::gtest_main)
+                                              auvsil_sonar_wire GTest::gtest_main)
   target_compile_definitions(test_gnc_node PRIVATE AUVSIL_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
   gtest_discover_tests(test_gnc_node PROPERTIES TIMEOUT 120)
 endif()

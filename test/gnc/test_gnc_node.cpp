@@ -19,6 +19,7 @@
 #include "auvsil/plant/plant.hpp"
 #include "auvsil/runtime/host.hpp"
 #include "auvsil/sensors/sonar.hpp"
+#include "auvsil/sensors/sonar_wire.hpp"
 #include "auvsil/sonar_ranges_t.hpp"
 #include "auvsil/vehicle/params_yaml.hpp"
 #include "auvsil/vehicle_state_t.hpp"

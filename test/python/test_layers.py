@@ -140,3 +140,77 @@ def test_no_source_includes_a_higher_layer_or_a_peer_component():
                     bad.append(f"{f.relative_to(REPO)} includes auvsil/{folder}/ ({used})")
     assert seen > 100
     assert not bad, "includes against the layers:\n" + "\n".join(bad)
+
+
+# The pure algorithm libraries (docs/design.md: "pure algorithm libraries, thin LCM nodes"):
+# no message type in their link graph or in anything their sources include. The wire lives
+# in the nodes (e.g. sensors/src/sonar_wire.cpp, library auvsil_sonar_wire).
+PURE_LIBRARIES = ("auvsil_sonar_lib", "auvsil_navsensors_lib", "auvsil_plant_lib",
+                  "auvsil_gnc_lib", "auvsil_cas_lib")
+QUOTED_INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.M)
+WIRE_TYPE = re.compile(r"^auvsil/[a-z0-9_]+_t\.hpp$")
+
+
+def _repo_headers() -> dict[str, Path]:
+    """'auvsil/<folder>/<name>.hpp' -> the header in the repository."""
+    out = {}
+    for top in ("common", "vehicle", *COMPONENTS):
+        for h in (REPO / top).rglob("include/auvsil/**/*.hpp"):
+            rel = h.relative_to(next(p for p in h.parents if p.name == "include"))
+            out[rel.as_posix()] = h
+    return out
+
+
+def _wire_includes(sources: list[Path], headers: dict[str, Path]) -> list[str]:
+    """The message-type headers the sources include, directly or through repo headers."""
+    bad, seen, todo = [], set(), list(sources)
+    while todo:
+        f = todo.pop()
+        if f in seen:
+            continue
+        seen.add(f)
+        for inc in QUOTED_INCLUDE.findall(f.read_text(errors="replace")):
+            if WIRE_TYPE.match(inc):
+                bad.append(f"{f.relative_to(REPO)} includes {inc}")
+            elif inc in headers:
+                todo.append(headers[inc])
+            elif (f.parent / inc).exists():
+                todo.append((f.parent / inc).resolve())
+    return bad
+
+
+def test_pure_libraries_know_no_message_types(targets):
+    by_id = {t["id"]: t for t in targets}
+    by_name = {t["name"]: t for t in targets}
+    headers = _repo_headers()
+    assert "auvsil/sensors/sonar.hpp" in headers
+    bad = []
+    for name in PURE_LIBRARIES:
+        assert name in by_name, f"{name}: no such target (renamed? update PURE_LIBRARIES)"
+        t = by_name[name]
+        # auvsil_lcmtypes is an INTERFACE library: the codemodel shows it as the dependency
+        # on its generator and as the generated headers' folder on the include path.
+        deps = {by_id[d["id"]]["name"] for d in t.get("dependencies", [])}
+        includes = {i["path"] for g in t.get("compileGroups", []) for i in g.get("includes", [])}
+        if deps & {"auvsil_lcmtypes", "auvsil_lcmtypes_gen"} or any(
+                Path(i).parts[-2:] == ("lcmtypes", "cpp") for i in includes):
+            bad.append(f"{name} links auvsil_lcmtypes")
+        sources = [REPO / s["path"] for s in t.get("sources", [])
+                   if not s.get("isGenerated") and (REPO / s["path"]).is_file()]
+        assert sources, f"{name}: no sources in the codemodel"
+        bad += [f"{name}: {b}" for b in _wire_includes(sources, headers)]
+    assert not bad, "message types in the pure libraries:\n" + "\n".join(sorted(bad))
+
+
+FILE_ACCESS = re.compile(r"\b(load_file|LoadFile|[io]?fstream|fopen|std::filesystem)\b")
+
+
+def test_the_plant_library_opens_no_files(targets):
+    """Files are the program's (auvsil_plant_files, the node): the plant library parses."""
+    t = next(t for t in targets if t["name"] == "auvsil_plant_lib")
+    bad = []
+    for s in t.get("sources", []):
+        f = REPO / s["path"]
+        if f.suffix == ".cpp" and FILE_ACCESS.search(f.read_text(errors="replace")):
+            bad.append(s["path"])
+    assert not bad, "the plant library opens files: " + ", ".join(bad)

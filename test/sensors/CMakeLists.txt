@@ -1,5 +1,5 @@
 add_executable(test_sonar test_sonar.cpp)
-target_link_libraries(test_sonar PRIVATE auvsil_sonar_lib GTest::gtest_main)
+target_link_libraries(test_sonar PRIVATE auvsil_sonar_lib auvsil_sonar_wire GTest::gtest_main)
 target_compile_definitions(test_sonar PRIVATE AUVSIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(test_sonar DISCOVERY_TIMEOUT 30)
 

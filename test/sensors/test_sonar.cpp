@@ -15,6 +15,7 @@
 #include "auvsil/sensors/fls_image.hpp"
 #include "auvsil/sensors/sonar.hpp"
 #include "auvsil/sensors/sonar_config.hpp"
+#include "auvsil/sensors/sonar_wire.hpp"
 #include "auvsil/sonar_image_t.hpp"
 #include "auvsil/sonar_ranges_t.hpp"
 #include "auvsil/sonar_truth_t.hpp"
@@ -469,7 +470,7 @@ TEST(FlsImage, WallEchoAtItsRangeDeterministicPng) {
   FlsImageConfig pc = ic;
   pc.message = "picture";
   auvsil::sonar_image_t msg{};
-  FlsImager(c, pc).to_message(a, msg);
+  to_message(FlsImager(c, pc), a, msg);
   EXPECT_EQ(msg.n_beams, 45);
   EXPECT_EQ(msg.encoding, "png");
   EXPECT_EQ(msg.n_bytes, static_cast<int32_t>(a.png.size()));
@@ -506,7 +507,7 @@ TEST(FlsImage, PolarMessageHoldsTheExactEchoLevels) {
   const std::string bytes(pol.polar_png.begin(), pol.polar_png.end());
   EXPECT_NE(bytes.find(std::string("tEXtfan_axis_deg\0", 17)), std::string::npos);
   auvsil::sonar_image_t msg{};
-  imager.to_message(pol, msg);
+  to_message(imager, pol, msg);
   EXPECT_EQ(msg.encoding, "png-polar");
   EXPECT_EQ(msg.data, pol.polar_png);
   EXPECT_EQ(msg.width_px, ic.width_px);

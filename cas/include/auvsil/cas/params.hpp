@@ -15,6 +15,11 @@ struct ParamError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The values the CAS runs with are config/cas/cas.yaml's (load_params); these defaults are what
+// CasParams{} gives the unit tests. test/cas/test_params_defaults.cpp fails when a default and
+// cas.yaml disagree for any key cas.yaml sets, except the keys it lists where the default is
+// the thesis's behaviour and cas.yaml holds the tuned value: that test is the "one home"
+// guarantee. Change a value in cas.yaml, and here with it.
 struct CasParams {
   bool enabled = true;
 
@@ -26,9 +31,9 @@ struct CasParams {
   double edge_distance_m = 20.0;         // d_ref in eq. 10.3.1
 
   // ---- vehicle limits (thesis 3.3.2, 3.3.3) --------------------------------
-  double pitch_limit_rad = math::deg_to_rad(60.0);  // |theta| <= 60 deg (3.3.3)
-  double max_pitch_rate_radps = 0.096;              // steady pitch rate at full fins (3.3.3)
-  double max_yaw_rate_radps = 0.095;                // steady yaw rate at full rudder (3.3.2)
+  double pitch_limit_rad = math::deg_to_rad(60.0);      // |theta| <= 60 deg (3.3.3)
+  double max_pitch_rate_radps = math::deg_to_rad(5.5);  // 0.096 rad/s at full fins (3.3.3)
+  double max_yaw_rate_radps = math::deg_to_rad(5.44);   // 0.095 rad/s at full rudder (3.3.2)
   // Time from the worst case (full nose-down pitch rate) until full nose-up pitch rate is
   // reached: fin rate limit plus pitch-rate build-up. Enlarges the pitch radius (10.2.1).
   double pitch_rate_lag_s = 4.2;
@@ -47,7 +52,7 @@ struct CasParams {
   double climb_pitch_gain_radpm = 0.08;                 // pitch per metre of depth error
   double climb_tolerance_m = 2.0;                       // climb counted done within this
   double turn_tolerance_rad = 0.17453292519943295;      // 180 deg turn done within 10 deg
-  double turn_rate_radps = 0.0907571;                   // yaw reference ramp rate in turns
+  double turn_rate_radps = math::deg_to_rad(5.2);       // yaw reference ramp rate in turns
   double max_turn_lead_rad = math::deg_to_rad(45.0);    // ramp never leads the vehicle by more
   // Step 3 turns the other way round from step 1 when the side-scans find that side roomier
   // by more than this at its start (the thesis turns the same way: 1e9 = off).
@@ -129,9 +134,9 @@ struct CasParams {
   double ice_max_overhang_rad = 1.2217304763960306;  // overhangs under 70 deg are ice
   double ice_max_roll_rad = math::deg_to_rad(1.0);   // scans rolled more are not used (1 deg)
   int ice_run_beams = 2;                      // consecutive echoes classified together (2: pairs)
-  int ice_confirm_scans = 1;                  // consecutive scans that must agree on the ice
+  int ice_confirm_scans = 1;                  // consecutive scans that must agree (1 = the first)
   double ice_confirm_tolerance_m = 2.0;       // ... to within this
-  double ice_provisional_max_roll_rad = 0.0;  // rolled scans may set a provisional ice depth
+  double ice_provisional_max_roll_rad = 0.0;  // rolled scans may set a provisional depth (0 = off)
 
   // ---- sonar validation -----------------------------------------------------
   // Ping-to-ping echo confirmation (echo_filter.hpp); window 1 = off (the thesis).

@@ -32,8 +32,9 @@ struct OpenLoopInputs {
   YAML::Node vehicle_overrides;
 };
 
-// Parses and validates an inputs file; throws runtime::ConfigError naming file and key.
-OpenLoopInputs load_open_loop_inputs(const std::string& path);
+// Parses and validates an inputs document (`file` names it in messages); throws
+// runtime::ConfigError naming file and key. Reading the file is the program's
+// (open_loop_file.hpp, library auvsil_plant_files).
 OpenLoopInputs parse_open_loop_inputs(const YAML::Node& doc, const std::string& file);
 
 struct Sample {

@@ -1,5 +1,6 @@
 // FLS fan images: an echo model per beam and range bin, rendered to a
-// Cartesian fan with OpenCV and PNG-encoded for sonar_image_t.
+// Cartesian fan with OpenCV and PNG-encoded for sonar_image_t (filled in the node layer,
+// sonar_wire.hpp, from the image and FlsImager::geometry()).
 //
 // Echo model (per beam, per range bin): the beam's across-fan pattern is
 // sampled with more lines than ranging uses; each line's first hit deposits
@@ -26,10 +27,6 @@
 
 #include "auvsil/sensors/sonar.hpp"
 #include "auvsil/world/world.hpp"
-
-namespace auvsil {
-class sonar_image_t;
-}
 
 namespace auvsil::sensors {
 
@@ -87,6 +84,19 @@ std::vector<uint8_t> encode_png_palette(const cv::Mat& indexed,
                                         const std::array<cv::Vec3b, 256>& palette_bgr,
                                         int level = 1);
 
+// The picture's geometry, what an FLS_IMAGE message carries besides the PNG.
+struct FlsImageGeometry {
+  FlsConfiguration fls_configuration = FlsConfiguration::kVertical;
+  double min_range_m = 0.0;  // [m] nearest range shown
+  double max_range_m = 0.0;  // [m] the sonar's
+  double fov_rad = 0.0;      // fan opening
+  int n_beams = kFlsBeams;
+  int n_range_bins = 0;
+  int width_px = 0, height_px = 0;
+  double metres_per_px = 0.0;
+  double apex_x_px = 0.0, apex_y_px = 0.0;  // the sonar in the picture
+};
+
 class FlsImager {
  public:
   // Throws ConfigError on bad values. Precomputes the remap and the overlay.
@@ -103,8 +113,9 @@ class FlsImager {
   void render(const world::World& world, const Pose& pose, uint64_t key, FlsImage& out,
               bool encode = true, bool want_bgr = false) const;
   const std::array<cv::Vec3b, 256>& palette() const { return palette_; }
-  // The message of config().message: png-polar from img.polar_png, else png from img.png.
-  void to_message(const FlsImage& img, sonar_image_t& msg) const;
+  FlsImageGeometry geometry() const;
+  // Whether config().message is "polar" (png-polar from FlsImage::polar_png), else the
+  // picture (png from FlsImage::png).
   bool polar_message() const { return cfg_.message == "polar"; }
 
  private:

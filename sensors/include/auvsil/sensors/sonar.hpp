@@ -17,21 +17,19 @@
 #include "auvsil/faults/faults.hpp"
 #include "auvsil/world/world.hpp"
 
-namespace auvsil {
-class sonar_ranges_t;
-class sonar_truth_t;
-}  // namespace auvsil
-
 namespace auvsil::sensors {
 
 inline constexpr int kFlsBeams = 45;  // thesis 4.1: 45 beams of 1 x 15 deg over 45 deg
 
-enum class FlsConfiguration : int8_t { kVertical = 0, kHorizontal = 1 };  // = sonar_ranges_t FLS_*
+enum class FlsConfiguration : int8_t {
+  kVertical = 0,
+  kHorizontal = 1
+};  // = sonar_ranges_t FLS_* (sonar_wire.cpp)
 
 // What a return is. kBottom and kIce are truth (what the line hit); kEcho is an echo with no
-// object behind it (an injected stuck value or ghost). On the wire (sonar_ranges_t) every
-// echo is STATUS_VALID, kNone STATUS_NO_ECHO, kInvalid STATUS_INVALID; the labels go to
-// SONAR_TRUTH only.
+// object behind it (an injected stuck value or ghost). On the wire (sonar_ranges_t, mapped in
+// the node layer's sonar_wire.cpp) every echo is STATUS_VALID, kNone STATUS_NO_ECHO,
+// kInvalid STATUS_INVALID; the labels go to SONAR_TRUTH only.
 enum class ReturnKind : int8_t { kInvalid = -1, kNone = 0, kBottom = 1, kIce = 2, kEcho = 3 };
 inline bool is_echo(ReturnKind k) {
   return k == ReturnKind::kBottom || k == ReturnKind::kIce || k == ReturnKind::kEcho;
@@ -165,10 +163,5 @@ Return shortest_range(const world::World& world, const Eigen::Matrix3d& r_body_t
 // sss_starboard, fls with a beam range) active at t_us to the measured returns, counting
 // faulted_returns (docs/faults.md). Noise faults draw from (fault seed, t_us, return index).
 void apply_faults(const faults::Schedule& schedule, int64_t t_us, SonarReadings& readings);
-
-// Fills the LCM messages (utime left to the publisher): what the sonars measure, and the
-// truth behind it.
-void to_message(const SonarReadings& readings, sonar_ranges_t& msg);
-void to_truth_message(const SonarReadings& readings, sonar_truth_t& msg);
 
 }  // namespace auvsil::sensors
