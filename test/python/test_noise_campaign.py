@@ -61,9 +61,12 @@ def test_table_and_page_from_a_campaign_folder(tmp_path):
     assert "ghost echoes" in page and "80 deg incidence" in page
     assert "2 of 4 runs succeed strictly" in page
     out = tmp_path / "page.md"
+    (tmp_path / "noise_campaign.json").write_text('{"commit": "abc1234"}')  # the runs' commit
     assert noise_campaign.main(["--level", "realistic", "--seeds", "2", "--scenarios", "a,b",
                                 "--from", str(tmp_path), "--table", str(out)]) == 1
-    assert out.read_text() == noise_campaign.document(rows, "realistic", 2, str(out))
+    assert out.read_text() == noise_campaign.document(rows, "realistic", 2, str(out),
+                                                      commit="abc1234")
+    assert "on commit `abc1234`" in out.read_text()
 
 
 def test_heldout_terrain_flies_new_grids_of_the_scenarios_family(tmp_path):

@@ -44,6 +44,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from . import gitinfo
+
 ROOT = Path(__file__).resolve().parents[2]
 SCENARIO = ROOT / "config" / "scenarios" / "rugged_terrain.yaml"
 SWEEP = ROOT / "config" / "sweeps" / "rugged_start_current.yaml"
@@ -326,14 +328,6 @@ def table(fig: dict) -> str:
     return "\n".join(lines)
 
 
-def git_commit() -> str:
-    try:
-        return subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"],
-                              capture_output=True, text=True, check=True).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown"
-
-
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="tools/sil.sh bench", description=__doc__.splitlines()[0])
     ap.add_argument("--bin", required=True, help="build folder's bin/ (tools/sil.sh passes it)")
@@ -356,7 +350,7 @@ def main(argv=None) -> int:
     work = Path(a.out) if a.out else Path(tempfile.mkdtemp(prefix="auvsil-bench-"))
     work.mkdir(parents=True, exist_ok=True)
     try:
-        fig = {"commit": git_commit(),
+        fig = {"commit": gitinfo.commit(),
                "date": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
                "cpus": os.cpu_count(), "load_1min": round(os.getloadavg()[0], 2)}
         fig.update(parts(bin_dir))

@@ -42,14 +42,13 @@ import collections
 import json
 import math
 import os
-import subprocess
 import sys
 import time
 from pathlib import Path
 
 import yaml
 
-from . import terrain
+from . import gitinfo, terrain
 from .sweep import SpecError, inside_critical, run_sweep, success
 
 REPO = Path(__file__).resolve().parents[2]
@@ -95,18 +94,6 @@ def route_length(scenario: dict) -> float:
                for a, b in zip(pts[:-1], pts[1:], strict=True))
 
 
-def git_commit() -> str:
-    """Short hash of HEAD, "+dirty" when the tree has changes (untracked files count)."""
-    try:
-        head = subprocess.run(["git", "-C", str(REPO), "rev-parse", "--short", "HEAD"],
-                              capture_output=True, text=True, check=True).stdout.strip()
-        dirty = subprocess.run(["git", "-C", str(REPO), "status", "--porcelain"],
-                               capture_output=True, text=True, check=True).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown"
-    return head + ("+dirty" if dirty else "")
-
-
 def campaign(names, runs=3, seeds="tuning", workers=2, scheduler=None, out=None,
              keep_logs=False, progress=False, command=None) -> tuple[list[dict], Path]:
     """Runs the families' sweeps into out; returns the table's rows and the folder."""
@@ -121,7 +108,7 @@ def campaign(names, runs=3, seeds="tuning", workers=2, scheduler=None, out=None,
     # The binaries read this config folder (the repo's, unless AUVSIL_CONFIG_DIR says
     # otherwise): explicit, so that a build outside the repo and Dask workers read it too.
     config_dir = os.environ.get("AUVSIL_CONFIG_DIR") or str(REPO / "config")
-    meta = {"commit": git_commit(), "seeds": seeds, "seed_range": [first, first + runs - 1],
+    meta = {"commit": gitinfo.commit(), "seeds": seeds, "seed_range": [first, first + runs - 1],
             "runs": runs, "families": list(names), "runner": RUNNER, "config_dir": config_dir,
             "scheduler": scheduler, "workers": workers,
             "command": command or _command(names, runs, seeds)}

@@ -39,6 +39,7 @@ from pathlib import Path
 
 import yaml
 
+from . import gitinfo
 from .sweep import run_sweep
 from .sweep import success as strict  # the one strict rule (auvsil.sweep.success)
 from .terrain import COMMITTED
@@ -63,6 +64,7 @@ def campaign(level="fls", seeds=10, first_seed=1, scenarios=THESIS, workers=2, o
              terrain="thesis", keep_logs=False):
     out = Path(out or tempfile.mkdtemp(prefix="noise_campaign_")).absolute()
     out.mkdir(parents=True, exist_ok=True)
+    (out / "noise_campaign.json").write_text(json.dumps({"commit": gitinfo.commit()}) + "\n")
     for name in scenarios:
         vary = {"seed": "run_seed", "sensor_profile": {"value": level}}
         if terrain == "heldout":
@@ -144,14 +146,16 @@ def table(rows, level, terrain="thesis") -> str:
     return "\n".join(lines) + "\n"
 
 
-def document(rows, level, seeds, table_path, terrain="thesis") -> str:
-    """The table as a page of docs/, saying the command that made it."""
+def document(rows, level, seeds, table_path, terrain="thesis", commit=None) -> str:
+    """The table as a page of docs/, saying the command and the commit that made it."""
+    commit = commit or gitinfo.commit()
     opt = "" if terrain == "thesis" else f" --terrain {terrain}"
     cmd = (f"`.venv/bin/python -m auvsil.noise_campaign --level {level} --seeds {seeds}{opt} "
            f"--table {table_path}`")
     title = level if terrain == "thesis" else f"{level}, {terrain} terrain"
-    return (f"# Sonar-noise campaign: `{title}`\n\nProduced by {cmd} (about 8 minutes on two "
-            "cores; do not edit by hand; `--from DIR` rebuilds it from a campaign's folder). "
+    return (f"# Sonar-noise campaign: `{title}`\n\nProduced by {cmd} on commit `{commit}` "
+            "(about 8 minutes on two cores; do not edit by hand; `--from DIR` rebuilds it from "
+            "a campaign's folder). "
             "Faults and sensing: [faults.md](faults.md); how the CAS copes with noisy ranges: "
             "[cas.md](cas.md).\n\n" + table(rows, level, terrain))
 
@@ -186,13 +190,17 @@ def main(argv=None) -> int:
                  f"(families: {', '.join(sorted(COMMITTED))})")
     if a.from_dir:
         rows = rows_from(a.from_dir, names)
+        out = Path(a.from_dir)
     else:
-        rows = campaign(a.level, a.seeds, a.first_seed, names, a.workers, a.out, a.terrain,
+        out = Path(a.out or tempfile.mkdtemp(prefix="noise_campaign_")).absolute()
+        rows = campaign(a.level, a.seeds, a.first_seed, names, a.workers, out, a.terrain,
                         a.keep_logs)
+    meta = out / "noise_campaign.json"  # the commit the runs were made on
+    commit = json.loads(meta.read_text())["commit"] if meta.exists() else "unknown"
     text = table(rows, a.level, a.terrain)
     print(text, end="")
     if a.table:
-        Path(a.table).write_text(document(rows, a.level, a.seeds, a.table, a.terrain))
+        Path(a.table).write_text(document(rows, a.level, a.seeds, a.table, a.terrain, commit))
     return 0 if all(r["strict_success"] == r["runs"] for r in rows) else 1
 
 
