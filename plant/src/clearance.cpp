@@ -62,43 +62,9 @@ ClearanceModel ClearanceModel::flat(double bottom_depth_m, std::optional<double>
 
 double ClearanceModel::axis_distance(const world::World& w, const Eigen::Vector3d& a,
                                      const Eigen::Vector3d& b) const {
-  // Least distance from the segment a-b to the surface, to within kAxisTolerance_m. The
-  // squared distance to any set obeys |x|^2 - f(x)^2 convex (a maximum of linear functions),
-  // so between samples fa, fb a distance l apart, at fraction u:
-  //   f^2 >= (1 - u) fa^2 + u fb^2 - u (1 - u) l^2.
-  // Intervals whose bound can still beat the best sample by more than the tolerance are
-  // halved; the rest are done. Ends and middle first. Each query starts from the previous
-  // one's closest point (the same result, faster).
-  Eigen::Vector3d near = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
-  auto f = [&](double s) {
-    const world::Distance d = w.least_distance(a + s * (b - a), near);
-    if (d.kind != world::HitKind::kNone) near = d.closest_ned;
-    return d.distance_m;
-  };
-  const double len = (b - a).norm();
-  const double f0 = f(0.0), fm = f(0.5), f1 = f(1.0);
-  double best = std::min({f0, fm, f1});
-  if (!std::isfinite(best) || fm - 0.5 * len > max_distance_m_ + hull_.diameter_m) return best;
-  struct Interval {
-    double s0, s1, f0, f1;
-  };
-  std::array<Interval, 64> stack{};
-  int n = 0;
-  stack[n++] = {0.0, 0.5, f0, fm};
-  stack[n++] = {0.5, 1.0, fm, f1};
-  while (n > 0) {
-    const Interval iv = stack[--n];
-    const double l = len * (iv.s1 - iv.s0);
-    const double l2 = l * l, fa2 = iv.f0 * iv.f0, fb2 = iv.f1 * iv.f1;
-    const double u = l2 > 0.0 ? std::clamp((fa2 + l2 - fb2) / (2.0 * l2), 0.0, 1.0) : 0.0;
-    const double bound2 = (1.0 - u) * fa2 + u * fb2 - u * (1.0 - u) * l2;
-    if (std::sqrt(std::max(bound2, 0.0)) >= best - kAxisTolerance_m || n + 2 > 64) continue;
-    const double sm = 0.5 * (iv.s0 + iv.s1), fmid = f(sm);
-    best = std::min(best, fmid);
-    stack[n++] = {iv.s0, sm, iv.f0, fmid};
-    stack[n++] = {sm, iv.s1, fmid, iv.f1};
-  }
-  return best;
+  // Farther than the search radius plus the hull: reported as max_distance_m anyway.
+  return w.least_distance_segment(a, b, kAxisTolerance_m, max_distance_m_ + hull_.diameter_m)
+      .distance_m;
 }
 
 Clearance ClearanceModel::query(const Eigen::Vector3d& pos, const Eigen::Matrix3d& R) const {

@@ -1183,34 +1183,42 @@ Distance World::least_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& 
 }
 
 Distance World::least_distance_segment(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                                       double tol) const {
+                                       double tol, double beyond_m) const {
+  // The squared distance to any set obeys |x|^2 - f(x)^2 convex (a maximum of linear
+  // functions), so between samples fa, fb a distance l apart, at fraction u:
+  //   f^2 >= (1 - u) fa^2 + u fb^2 - u (1 - u) l^2.
+  // Intervals whose bound can still beat the best sample by more than tol are halved; the
+  // rest are done. Ends and middle first; each sample starts from the previous one's closest
+  // point (the same result, faster).
+  Eigen::Vector3d near = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  Distance best;
+  auto f = [&](double s) {
+    const Distance d = least_distance(a + s * (b - a), near);
+    if (d.kind != HitKind::kNone) near = d.closest_ned;
+    if (d.distance_m < best.distance_m) best = d;
+    return d.distance_m;
+  };
   const double len = (b - a).norm();
-  Distance best = least_distance(a);
-  {
-    Distance db = least_distance(b);
-    if (db.distance_m < best.distance_m) best = db;
-  }
-  if (len <= tol) return best;
-  tol = std::max(tol, 1e-6);
+  const double f0 = f(0.0), fm = f(0.5), f1 = f(1.0);
+  // 1-Lipschitz: with the middle farther than beyond_m + len / 2, so is the whole segment.
+  if (!std::isfinite(best.distance_m) || fm - 0.5 * len > beyond_m) return best;
   struct Interval {
     double s0, s1, f0, f1;
   };
-  std::vector<Interval> stack;
-  stack.push_back({0.0, 1.0, least_distance(a).distance_m, least_distance(b).distance_m});
-  int evals = 0;
-  while (!stack.empty() && evals < 2000) {
-    const Interval iv = stack.back();
-    stack.pop_back();
-    // 1-Lipschitz along the segment: the least value on the interval is bounded below.
-    const double lb = 0.5 * (iv.f0 + iv.f1 - len * (iv.s1 - iv.s0));
-    if (lb >= best.distance_m - tol) continue;
-    const double sm = 0.5 * (iv.s0 + iv.s1);
-    const Distance dm = least_distance(a + sm * (b - a));
-    ++evals;
-    if (dm.distance_m < best.distance_m) best = dm;
-    if (len * (iv.s1 - iv.s0) < tol) continue;
-    stack.push_back({iv.s0, sm, iv.f0, dm.distance_m});
-    stack.push_back({sm, iv.s1, dm.distance_m, iv.f1});
+  std::array<Interval, 64> stack{};
+  int n = 0;
+  stack[n++] = {0.0, 0.5, f0, fm};
+  stack[n++] = {0.5, 1.0, fm, f1};
+  while (n > 0) {
+    const Interval iv = stack[--n];
+    const double l = len * (iv.s1 - iv.s0);
+    const double l2 = l * l, fa2 = iv.f0 * iv.f0, fb2 = iv.f1 * iv.f1;
+    const double u = l2 > 0.0 ? std::clamp((fa2 + l2 - fb2) / (2.0 * l2), 0.0, 1.0) : 0.0;
+    const double bound2 = (1.0 - u) * fa2 + u * fb2 - u * (1.0 - u) * l2;
+    if (std::sqrt(std::max(bound2, 0.0)) >= best.distance_m - tol || n + 2 > 64) continue;
+    const double sm = 0.5 * (iv.s0 + iv.s1), fmid = f(sm);
+    stack[n++] = {iv.s0, sm, iv.f0, fmid};
+    stack[n++] = {sm, iv.s1, fmid, iv.f1};
   }
   return best;
 }

@@ -141,11 +141,13 @@ class World {
   // The same, given the closest point of an earlier query close by (a hint
   // that speeds up the search: the result does not depend on it; NaN: none).
   Distance least_distance(const Eigen::Vector3d& point_ned, const Eigen::Vector3d& near_ned) const;
-  // Least distance from the segment a-b to either surface, to tolerance_m
-  // (branch and bound on the 1-Lipschitz point distance). For a capsule hull of
-  // radius r the clearance is this minus r.
+  // Least distance from the segment a-b to either surface, to tolerance_m (branch and
+  // bound on a convexity bound of the squared point distance). For a capsule hull of radius
+  // r the clearance is this minus r. Segments whose middle is farther than beyond_m plus
+  // half their length return the least of the ends and the middle at once.
   Distance least_distance_segment(const Eigen::Vector3d& a_ned, const Eigen::Vector3d& b_ned,
-                                  double tolerance_m = 1e-3) const;
+                                  double tolerance_m = 1e-3,
+                                  double beyond_m = std::numeric_limits<double>::infinity()) const;
 
   // Extent of the bottom grid's cell centres [m].
   double north_min_m() const;
