@@ -169,3 +169,13 @@ def test_strict_rule_and_table_from_a_folder(tmp_path):
     assert "1 of 5 runs succeed strictly" in page
     with pytest.raises(SystemExit):
         campaign.main(["--families", "moon", "--runs", "1"])
+
+
+def test_runs_that_left_the_grid_count_as_one_reason_wherever_they_left():
+    def left(n, e):
+        return {"status": "ok", "metrics": {"completed": False, "collided": False,
+                                            "critical_violation_s": 0.0, "stop_reason":
+                                            f"left the terrain grid at north {n} m, east {e} m"}}
+    reasons = {campaign.failure_reason(left(364.9, 405.0)),
+               campaign.failure_reason(left(-12.0, -405.5))}
+    assert reasons == {"left the terrain grid"}

@@ -42,6 +42,7 @@ import collections
 import json
 import math
 import os
+import re
 import sys
 import time
 from pathlib import Path
@@ -150,7 +151,9 @@ def failure_reason(run: dict) -> str | None:
     if m.get("collided"):
         return str(m.get("stop_reason") or f"contact ({m.get('contact', '?')})")
     if not m.get("completed"):
-        return str(m.get("stop_reason") or "incomplete")
+        # "left the terrain grid at north 364.9 m, east 405.0 m": counted without the place
+        return re.sub(r" at north -?[0-9.]+ m, east -?[0-9.]+ m$", "",
+                      str(m.get("stop_reason") or "incomplete"))
     if inside_critical(run):
         return "inside critical"
     return "critical time unknown"
