@@ -214,3 +214,15 @@ def test_the_plant_library_opens_no_files(targets):
         if f.suffix == ".cpp" and FILE_ACCESS.search(f.read_text(errors="replace")):
             bad.append(s["path"])
     assert not bad, "the plant library opens files: " + ", ".join(bad)
+
+
+def test_component_headers_know_no_message_types():
+    # The components' public headers are the libraries' interface: plain structs only. The
+    # conversions to and from messages live beside the nodes (cas/src/node/lcm_convert.hpp)
+    # or in the sonar's own wire library (sensors/.../sonar_wire.hpp, auvsil_sonar_wire).
+    wire = re.compile(r'#include\s+"auvsil/[a-z0-9_]+_t\.hpp"')
+    allowed = {Path("sensors/include/auvsil/sensors/sonar_wire.hpp")}
+    found = [str(h.relative_to(REPO)) for comp in ("cas", "gnc", "plant", "sensors", "vehicle")
+             for h in sorted((REPO / comp / "include").rglob("*.hpp"))
+             if h.relative_to(REPO) not in allowed and wire.search(h.read_text())]
+    assert found == [], f"public component headers that include message types: {found}"

@@ -14,7 +14,7 @@
 #include "auvsil/autopilot_ref_t.hpp"
 #include "auvsil/cas/cas.hpp"
 #include "auvsil/cas/cas_node.hpp"
-#include "auvsil/cas/lcm_convert.hpp"
+#include "lcm_convert.hpp"
 #include "auvsil/cas/params_yaml.hpp"
 #include "auvsil/cas_status_t.hpp"
 #include "auvsil/config/scenario.hpp"

@@ -1,4 +1,5 @@
-// Message <-> library struct conversions (header-only; used by the node and the sim tool).
+// Message <-> library struct conversions of the CAS node (header-only, the node's own: the
+// library under include/ knows no message type).
 #pragma once
 
 #include "auvsil/cas/types.hpp"
