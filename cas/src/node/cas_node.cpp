@@ -14,7 +14,6 @@
 #include "auvsil/autopilot_ref_t.hpp"
 #include "auvsil/cas/cas.hpp"
 #include "auvsil/cas/cas_node.hpp"
-#include "lcm_convert.hpp"
 #include "auvsil/cas/params_yaml.hpp"
 #include "auvsil/cas_status_t.hpp"
 #include "auvsil/config/scenario.hpp"
@@ -24,6 +23,7 @@
 #include "auvsil/vehicle/params_yaml.hpp"
 #include "auvsil/vehicle/sonar_mounts.hpp"
 #include "auvsil/vehicle_state_t.hpp"
+#include "lcm_convert.hpp"
 
 namespace {
 
