@@ -60,7 +60,7 @@ def spec_file(tmp_path):
     (tmp_path / "fake_runner.py").write_text(FAKE_RUNNER)
     test_dir = str(__import__("pathlib").Path(__file__).parent)
     spec = {"name": "fake", "scenario": "scen/flat.yaml", "runs": 8, "seed": 11, "workers": 2,
-            "timeout_s": 2,
+            "timeout_s": 10,  # the python runs finish in ~1 s; 2 s was too short at load 10
             "runner": f"{{python}} {{spec_dir}}/fake_runner.py {{scenario}} {{out}} {{index}} "
                       f"{test_dir}",
             "vary": {"start.heading_deg": {"uniform": [-30, 30]},
@@ -84,7 +84,7 @@ def check_summary(out, n):
     assert by[1]["status"] == "failed" and "exit code 3" in by[1]["reason"]
     assert "the plant fell over" in by[1]["reason"]
     assert by[2]["status"] == "failed" and "no metrics.json" in by[2]["reason"]
-    assert by[3]["status"] == "failed" and "timeout after 2 s" in by[3]["reason"]
+    assert by[3]["status"] == "failed" and "timeout after 10 s" in by[3]["reason"]
     assert by[4]["status"] == "failed" and "computed from run.lcmlog" in by[4]["reason"]
     assert float(by[4]["min_clearance_m"]) == pytest.approx(25.0)  # salvaged from the log
     r5 = by[5]  # ran, completed, never touched, but came inside the critical distance
