@@ -177,20 +177,18 @@ class PlantNode : public runtime::NodeBase {
     if (t && t.IsMap() && t["outside"]) return;
     const world::World& w = clearance_->bottom_world();
     const double h = 0.5 * w.cell_m();
-    grid_bounds_ = GridBounds{w.north_min_m() - h, w.north_max_m() + h, w.east_min_m() - h,
-                              w.east_max_m() + h};
-    const auto off_grid = [&](double n, double e) {
-      return n < w.north_min_m() - h || n > w.north_max_m() + h || e < w.east_min_m() - h ||
-             e > w.east_max_m() + h;
-    };
+    const GridBounds g{w.north_min_m() - h, w.north_max_m() + h, w.east_min_m() - h,
+                       w.east_max_m() + h};
+    grid_bounds_ = g;  // also the run-time check in step()
+    const auto off_grid = [&](double n, double e) { return !g.contains(n, e); };
     const auto refuse = [&](const std::string& key, double n, double e) {
       char m[320];
       std::snprintf(m, sizeof m,
                     ": key %s: north %g m, east %g m is outside the bottom grid %s (north %g .. "
                     "%g m, east %g .. %g m); set terrain.outside (extend | an elevation) to "
                     "fly beyond it",
-                    key.c_str(), n, e, sc.terrain.bottom_path.c_str(), w.north_min_m() - h,
-                    w.north_max_m() + h, w.east_min_m() - h, w.east_max_m() + h);
+                    key.c_str(), n, e, sc.terrain.bottom_path.c_str(), g.north_min_m, g.north_max_m,
+                    g.east_min_m, g.east_max_m);
       throw runtime::ConfigError(sc.file + m);
     };
     if (off_grid(sc.start.north_m, sc.start.east_m))

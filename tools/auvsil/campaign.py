@@ -50,7 +50,7 @@ from pathlib import Path
 import yaml
 
 from . import gitinfo, terrain
-from .sweep import SpecError, inside_critical, run_sweep, success
+from .sweep import SpecError, inside_critical, read_spec_map, run_sweep, success
 
 REPO = Path(__file__).resolve().parents[2]
 SPECS = REPO / "config" / "campaigns"
@@ -66,14 +66,7 @@ def families() -> list[str]:
 
 def load_campaign(family: str, specs_dir=SPECS) -> dict:
     path = Path(specs_dir) / f"{family}.yaml"
-    try:
-        doc = yaml.safe_load(path.read_text())
-    except OSError as e:
-        raise SpecError(f"{path}: cannot read: {e.strerror}") from e
-    except yaml.YAMLError as e:
-        raise SpecError(f"{path}: not valid YAML: {e}") from e
-    if not isinstance(doc, dict):
-        raise SpecError(f"{path}: a campaign spec must be a YAML map")
+    doc = read_spec_map(path, "campaign spec")
     extra = sorted(set(doc) - SPEC_KEYS)
     if extra:
         raise SpecError(f"{path}: {extra[0]}: unknown key "

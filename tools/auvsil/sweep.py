@@ -118,16 +118,22 @@ class SpecError(ValueError):
 # spec and sampling
 
 
-def load_spec(path) -> dict:
-    path = Path(path).absolute()
+def read_spec_map(path: Path, what: str) -> dict:
+    """A spec file's YAML map; SpecError naming the file for unreadable, bad YAML or no map."""
     try:
-        spec = yaml.safe_load(path.read_text())
+        doc = yaml.safe_load(path.read_text())
     except OSError as e:
         raise SpecError(f"{path}: cannot read: {e.strerror}") from e
     except yaml.YAMLError as e:
         raise SpecError(f"{path}: not valid YAML: {e}") from e
-    if not isinstance(spec, dict):
-        raise SpecError(f"{path}: a sweep spec must be a YAML map")
+    if not isinstance(doc, dict):
+        raise SpecError(f"{path}: a {what} must be a YAML map")
+    return doc
+
+
+def load_spec(path) -> dict:
+    path = Path(path).absolute()
+    spec = read_spec_map(path, "sweep spec")
     allowed = {"name", "description", "scenario", "runs", "seed", "first_seed", "workers",
                "runner", "timeout_s", "vary"}
     extra = sorted(set(spec) - allowed)
