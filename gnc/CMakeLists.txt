@@ -3,6 +3,7 @@
 add_library(auvsil_gnc_lib STATIC
   src/linear_model.cpp src/allocation.cpp src/autopilot.cpp src/guidance.cpp
   src/bottom_follower.cpp src/navigation.cpp src/ains.cpp src/design_model.cpp
+  src/current_estimator.cpp
   src/reference.cpp)
 target_include_directories(auvsil_gnc_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(auvsil_gnc_lib PUBLIC auvsil_vehicle_model auvsil_math auvsil_faults_lib

@@ -16,6 +16,10 @@ navigation:               # docs/navigation.md
     gate_chi2_per_dof: 25.0          # aiding refused beyond NIS > 25 x its dimension (5 sigma)
     gate_lockout_s: 5.0              # a source refused this long re-opens the states it observes
     max_imu_gap_s: 1.0               # IMU gaps longer than this are not bridged
+  current_estimator:      # ains: current = velocity over ground - DVL water track (docs/navigation.md)
+    time_constant_s: 30.0            # low-pass; 0.02 m/s ping noise at 5 Hz leaves about 1 mm/s
+    max_current_mps: 3.0             # a ping implying more is an outlier, refused
+    max_age_s: 30.0                  # no water track this long: no estimate (STATE_EST says 0)
   noise_std:                # ideal navigation only
     position_m: 0.0
     depth_m: 0.0
@@ -42,6 +46,8 @@ guidance:                 # LOS, thesis ch. 6
   integral_limit_m: 30.0
   integral_active_m: 10.0 # integrate only while |cross-track| < this
   switch_past_leg_end: true
+  current_feedforward: false  # crab into the estimated current (STATE_EST's); off: the thesis's LOS
+  max_crab_deg: 45.0
   speed_mps: 2.05         # surge speed reference when no CAS sets one
   fallback_altitude_m: 20.0  # altitude reference with no leg (no waypoints, or before the first)
 

@@ -31,6 +31,8 @@ dvl:                      # 600 kHz phased/piston 4-beam Janus DVL, Teledyne RDI
   max_incidence_deg: 60.0             # a beam meeting the bottom beyond this from its normal is lost (steep slopes)
   max_rate_degps: 20.0                # pings lost while the angular rate exceeds this (manoeuvres)
   ping_loss_probability: 0.01         # random lost pings (fish, bubbles, aeration)
+  water_track_noise_sigma_mps: 0.02   # water track (a layer a few metres out), single ping per body axis: assumed 4x the
+                                      #   bottom track's (moving scatterers; datasheets give only long-term accuracy)
 
 depth:                    # Paroscientific Digiquartz class pressure sensor, 1000 m full scale
   noise_sigma_m: 0.01                 # resolution 1e-8 FS; the rest is flow noise on the port

@@ -28,6 +28,7 @@
 #include "auvsil/gnc/ains_from_spec.hpp"
 #include "auvsil/gnc/autopilot.hpp"
 #include "auvsil/gnc/bottom_follower.hpp"
+#include "auvsil/gnc/current_estimator.hpp"
 #include "auvsil/gnc/design_model.hpp"
 #include "auvsil/gnc/gnc_config.hpp"
 #include "auvsil/gnc/gnc_node.hpp"
@@ -96,8 +97,8 @@ void msg_from_nav(const NavState& n, vehicle_state_t& m) {
   m.r_radps = n.r_radps;
   for (int i = 0; i < 4; ++i) m.fin_rad[i] = n.fin_rad[i];
   m.propeller_rps = n.propeller_rps;
-  m.current_north_mps = 0.0;  // no current estimator yet
-  m.current_east_mps = 0.0;
+  m.current_north_mps = n.current_north_mps;  // 0 while there is no estimate
+  m.current_east_mps = n.current_east_mps;
 }
 
 // SONAR_RANGES as a plain sample for the bottom follower's reading (altimeter_reading).
@@ -154,8 +155,8 @@ class GncNode : public runtime::NodeBase {
             "vertical/forward altimeter and FLS centre beam for the bottom follower")),
         est_(add_output<vehicle_state_t>(
             "STATE_EST", 50.0,
-            "navigation estimate of the tick before (ideal: truth + configured noise/bias; "
-            "ains: the filter's)")),
+            "navigation estimate of the tick before (ideal: truth + configured noise/bias, "
+            "the true current; ains: the filter's, the current from the DVL's water track)")),
         cmd_(add_output<actuator_cmd_t>(
             "ACTUATOR_CMD", 50.0,
             "fin angles [rad] (top, bottom, port, starboard) and propeller [rev/s]")),
@@ -169,7 +170,8 @@ class GncNode : public runtime::NodeBase {
       imu_ = &add_input<imu_t>("IMU", 50.0, Need::kRequired,
                                "two 100 Hz IMU samples per tick: the strapdown propagation");
       dvl_ = &add_input<dvl_t>("DVL", 5.0, Need::kRequired,
-                               "bottom-track velocity: the filter's velocity aiding");
+                               "bottom-track velocity: the filter's velocity aiding; water "
+                               "track: the current estimate");
       depth_sensor_ = &add_input<depth_sensor_t>("DEPTH", 10.0, Need::kRequired,
                                                  "pressure depth: the filter's depth aiding");
       attitude_ = &add_input<attitude_sensor_t>(
@@ -306,7 +308,7 @@ class GncNode : public runtime::NodeBase {
       request_end("mission aborted by the CAS (fail-safe)");
     }
     if (ref_ok) last_cas_min_depth_m_ = std::max(0.0, ref_->latest().min_depth_m);
-    if (est) g = los_->update(est->north_m, est->east_m, est->yaw_rad, dt);
+    if (est) g = los_->update(est->north_m, est->east_m, est->yaw_rad, dt, current_input(*est));
     // ---- references (steps, else the CAS, else gnc's own guidance)
     ReferenceInputs in;
     in.guidance = g;
@@ -393,9 +395,23 @@ class GncNode : public runtime::NodeBase {
     a.max_imu_gap_s = cfg_.ains.max_imu_gap_s;
     try {
       ains_.emplace(a);
+      current_est_.emplace(cfg_.current);
+      dvl_position_body_m_ = spec.dvl.position_body_m;
     } catch (const std::invalid_argument& e) {
       throw ConfigError(std::string("gnc: ") + e.what());
     }
+  }
+
+  // The current as guidance sees it: the estimate's (ideal navigation: the true current).
+  CurrentInput current_input(const NavState& e) const {
+    CurrentInput c;
+    c.valid = mode_ == NavigationMode::kIdeal || current_valid_;
+    c.north_mps = e.current_north_mps;
+    c.east_mps = e.current_east_mps;
+    const Eigen::Vector3d v_ned = math::rotation_body_to_ned(e.roll_rad, e.pitch_rad, e.yaw_rad) *
+                                  Eigen::Vector3d(e.u_mps, e.v_mps, e.w_mps);
+    c.speed_through_water_mps = std::hypot(v_ned.x() - c.north_mps, v_ned.y() - c.east_mps);
+    return c;
   }
 
   // One aiding measurement waiting for the propagation to reach its time of validity.
@@ -418,6 +434,11 @@ class GncNode : public runtime::NodeBase {
   std::optional<NavState> ains_step(const runtime::TickContext& ctx) {
     Ains& f = *ains_;
     for (const auto& m : dvl_->fresh()) {
+      if (m.water_track_status == dvl_t::WATER_TRACK_VALID)
+        water_track_.push_back({m.valid_utime,
+                                0,
+                                {m.water_velocity_body_mps[0], m.water_velocity_body_mps[1],
+                                 m.water_velocity_body_mps[2]}});
       bottom_lock_ = m.status == dvl_t::STATUS_BOTTOM_LOCK;
       if (bottom_lock_)
         pending_.push_back(
@@ -487,8 +508,19 @@ class GncNode : public runtime::NodeBase {
     const double age = 1e-6 * static_cast<double>(ctx.utime_us - ctx.tick_period_us - ref_us);
     const bool usable = f.initialised() && !nav_lost_ && age <= cfg_.ains.max_imu_gap_s;
     if (ctx.due(10.0)) publish_nav_status(f, ref_us, usable);
-    if (!usable) return std::nullopt;  // not started, lost, or the IMU stalled: say nothing
+    if (!usable) {  // not started, lost, or the IMU stalled: say nothing
+      water_track_.clear();
+      return std::nullopt;
+    }
     NavState e = f.nav_state(0.0);
+    // The current: the filter's velocity over ground against the water track's.
+    for (const Aiding& w : water_track_)
+      current_est_->update(1e-6 * static_cast<double>(w.valid_utime), e, w.z, dvl_position_body_m_);
+    water_track_.clear();
+    const CurrentEstimate c = current_est_->at(f.state().t_s);
+    current_valid_ = c.valid;
+    e.current_north_mps = c.north_mps;
+    e.current_east_mps = c.east_mps;
     for (int i = 0; i < 4; ++i) e.fin_rad[i] = have_cmd_ ? last_cmd_.fin_rad[i] : 0.0;
     e.propeller_rps = have_cmd_ ? last_cmd_.propeller_rps : 0.0;
     e.t_s = ctx.t_s();
@@ -604,6 +636,10 @@ class GncNode : public runtime::NodeBase {
   runtime::Output<nav_status_t>* nav_status_ = nullptr;
   std::optional<Ains> ains_;
   std::vector<Aiding> pending_;
+  std::vector<Aiding> water_track_;  // DVL water-track pings for the current estimate
+  std::optional<CurrentEstimator> current_est_;
+  Eigen::Vector3d dvl_position_body_m_ = Eigen::Vector3d::Zero();
+  bool current_valid_ = false;
   bool bottom_lock_ = false, nav_lost_ = false;
   double last_dvl_s_ = -1.0;
   int reported_resets_ = 0;

@@ -41,7 +41,7 @@ GncConfig parse_gnc_config(const config::Node& root) {
   root.number_or("rate_hz", 50.0, 50.0, 50.0);
 
   if (auto nav = root.maybe_child("navigation")) {
-    nav->only_keys({"mode", "noise_std", "bias", "ains"});
+    nav->only_keys({"mode", "noise_std", "bias", "ains", "current_estimator"});
     c.navigation_mode = nav->choice_or("mode", "ideal", {"ideal", "ains"}) == "ains"
                             ? NavigationMode::kAins
                             : NavigationMode::kIdeal;
@@ -58,6 +58,12 @@ GncConfig parse_gnc_config(const config::Node& root) {
       c.ains.gate_lockout_s = a->number_or("gate_lockout_s", 5.0, 0.1, 3600.0);
       c.ains.max_imu_gap_s = a->number_or("max_imu_gap_s", 1.0, 0.02, 60.0);
     }
+    if (auto e = nav->maybe_child("current_estimator")) {
+      e->only_keys({"time_constant_s", "max_current_mps", "max_age_s"});
+      c.current.time_constant_s = e->number_or("time_constant_s", 30.0, 0.5, 3600.0);
+      c.current.max_current_mps = e->number_or("max_current_mps", 3.0, 0.1, 10.0);
+      c.current.max_age_s = e->number_or("max_age_s", 30.0, 0.5, 3600.0);
+    }
     if (auto s = nav->maybe_child("noise_std")) c.navigation.noise_std = nav_errors(*s, true);
     if (auto b = nav->maybe_child("bias")) c.navigation.bias = nav_errors(*b, false);
   }
@@ -70,7 +76,7 @@ GncConfig parse_gnc_config(const config::Node& root) {
   if (auto g = root.maybe_child("guidance")) {
     g->only_keys({"lookahead_m", "acceptance_radius_m", "integral", "integral_gain",
                   "integral_limit_m", "integral_active_m", "switch_past_leg_end", "speed_mps",
-                  "fallback_altitude_m"});
+                  "fallback_altitude_m", "current_feedforward", "max_crab_deg"});
     c.los.lookahead_m = g->number_or("lookahead_m", 15.0, 1.0, 500.0);
     c.los.acceptance_radius_m = g->number_or("acceptance_radius_m", 10.0, 0.5, 500.0);
     c.los.integral = g->boolean_or("integral", false);
@@ -78,6 +84,8 @@ GncConfig parse_gnc_config(const config::Node& root) {
     c.los.integral_limit_m = g->number_or("integral_limit_m", 30.0, 0.0, 1000.0);
     c.los.integral_active_m = g->number_or("integral_active_m", 10.0, 0.0, 1000.0);
     c.los.switch_past_leg_end = g->boolean_or("switch_past_leg_end", true);
+    c.los.current_feedforward = g->boolean_or("current_feedforward", false);
+    c.los.max_crab_rad = g->number_or("max_crab_deg", 45.0, 0.0, 80.0) * kDeg;
     c.speed_ref_mps = g->number_or("speed_mps", 2.05, 0.0, 3.0);
     c.fallback_altitude_m = g->number_or("fallback_altitude_m", 20.0, 1.0, 500.0);
   }

@@ -34,6 +34,8 @@ LosGuidance::LosGuidance(const LosConfig& cfg, double start_n, double start_e,
     throw std::invalid_argument("LOS: acceptance_radius_m must be > 0");
   if (!(cfg_.integral_gain >= 0.0) || !(cfg_.integral_limit_m >= 0.0))
     throw std::invalid_argument("LOS: integral gain and limit must be >= 0");
+  if (!(cfg_.max_crab_rad >= 0.0 && cfg_.max_crab_rad < 1.5))
+    throw std::invalid_argument("LOS: max_crab_rad must be in [0, 1.5)");
   if (!std::isfinite(start_n) || !std::isfinite(start_e))
     throw std::invalid_argument("LOS: start position not finite");
   for (const auto& w : wps_)
@@ -44,7 +46,19 @@ LosGuidance::LosGuidance(const LosConfig& cfg, double start_n, double start_e,
   if (wps_.empty()) index_ = 0;
 }
 
-LosOutput LosGuidance::update(double north_m, double east_m, double vehicle_yaw_rad, double dt_s) {
+double crab_angle_rad(double chi_rad, const CurrentInput& c, double max_crab_rad) {
+  if (!c.valid || !std::isfinite(c.north_mps) || !std::isfinite(c.east_mps) ||
+      !std::isfinite(c.speed_through_water_mps))
+    return 0.0;
+  constexpr double kMinSpeedMps = 0.5;  // slower than this the crab is not flown
+  if (c.speed_through_water_mps < kMinSpeedMps) return 0.0;
+  const double c_perp = -c.north_mps * std::sin(chi_rad) + c.east_mps * std::cos(chi_rad);
+  const double ratio = std::clamp(c_perp / c.speed_through_water_mps, -1.0, 1.0);
+  return std::clamp(-std::asin(ratio), -max_crab_rad, max_crab_rad);
+}
+
+LosOutput LosGuidance::update(double north_m, double east_m, double vehicle_yaw_rad, double dt_s,
+                              const CurrentInput& current) {
   if (!std::isfinite(north_m) || !std::isfinite(east_m) || !std::isfinite(vehicle_yaw_rad))
     return out_;  // hold the last output on a broken estimate
   yaw_unwrapped_ = have_yaw_ ? math::unwrap_near(vehicle_yaw_rad, yaw_unwrapped_) : vehicle_yaw_rad;
@@ -124,6 +138,10 @@ LosOutput LosGuidance::update(double north_m, double east_m, double vehicle_yaw_
       const double ya = se + s * (o.along_track_m + m);
       psi_d = std::atan2(ya - east_m, xa - north_m);
     }
+  }
+  if (cfg_.current_feedforward) {
+    o.crab_rad = crab_angle_rad(psi_d, current, cfg_.max_crab_rad);
+    psi_d += o.crab_rad;
   }
   // Shortest turn from the vehicle's unwrapped heading (360 deg crossings).
   // Keep the previous branch while it is within pi + 20 deg of the heading, so a

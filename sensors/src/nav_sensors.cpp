@@ -35,6 +35,7 @@ void check_spec(const NavSensorSpec& s) {
                       s.dvl.noise_sigma_mps,
                       s.dvl.scale_error_sigma,
                       s.dvl.ping_loss_probability,
+                      s.dvl.water_track_noise_sigma_mps,
                       s.depth.noise_sigma_m,
                       s.depth.bias_sigma_m,
                       s.attitude.roll_pitch_noise_sigma_rad,
@@ -54,10 +55,11 @@ void check_spec(const NavSensorSpec& s) {
 bool finite(const NavTruth& t) {
   return t.position_ned_m.allFinite() && t.euler_rad.allFinite() &&
          t.velocity_body_mps.allFinite() && t.rate_body_radps.allFinite() &&
-         t.position_ned_m.cwiseAbs().maxCoeff() < 1e7;
+         t.current_ned_mps.allFinite() && t.position_ned_m.cwiseAbs().maxCoeff() < 1e7;
 }
 
-NavSensors::NavSensors(const NavSensorSpec& spec, uint64_t seed) : spec_(spec), rng_(seed) {
+NavSensors::NavSensors(const NavSensorSpec& spec, uint64_t seed)
+    : spec_(spec), rng_(seed), water_rng_(seed ^ 0x5741544552ull /* "WATER" */) {
   check_spec(spec_);
   // Draw order fixed: same seed, same errors.
   for (int i = 0; i < 3; ++i) err_.gyro_bias_radps[i] = spec_.imu.gyro_bias_sigma_radps * n();
@@ -137,6 +139,14 @@ DvlReading NavSensors::dvl(const NavTruth& t, const world::World& world) {
   // Draws every ping whatever happens, so the random stream does not depend on the terrain.
   const Eigen::Vector3d noise(n(), n(), n());
   const bool lost = uniform_(rng_) < s.ping_loss_probability;
+  // Water track: the mount point's velocity relative to the water (the plant's current is
+  // uniform, so the layer moves with it); lost with the ping, independent of bottom lock.
+  const Eigen::Vector3d water_noise(unit_(water_rng_), unit_(water_rng_), unit_(water_rng_));
+  const Eigen::Vector3d v_mount = t.velocity_body_mps + t.rate_body_radps.cross(s.position_body_m);
+  r.water_track_valid = !lost;
+  r.water_velocity_body_mps =
+      (1.0 + err_.dvl_scale) * (v_mount - rbn.transpose() * t.current_ned_mps) +
+      s.water_track_noise_sigma_mps * water_noise;
   r.beams_locked = ok;
   if (!(altitude_below_m >= s.min_altitude_m && altitude_below_m <= s.max_altitude_m)) {
     r.status = DvlStatus::kNoLock;
@@ -150,8 +160,7 @@ DvlReading NavSensors::dvl(const NavTruth& t, const world::World& world) {
   r.status = DvlStatus::kBottomLock;
   r.altitude_m = altitude_sum / ok;
   // Velocity over ground of the mount point (lever arm), with scale error and ping noise.
-  const Eigen::Vector3d v = t.velocity_body_mps + t.rate_body_radps.cross(s.position_body_m);
-  r.velocity_body_mps = (1.0 + err_.dvl_scale) * v + s.noise_sigma_mps * noise;
+  r.velocity_body_mps = (1.0 + err_.dvl_scale) * v_mount + s.noise_sigma_mps * noise;
   return r;
 }
 
@@ -201,11 +210,14 @@ void apply_faults(const faults::Schedule& schedule, int64_t t_us, std::array<Imu
 }
 
 void apply_faults(const faults::Schedule& schedule, int64_t t_us, DvlReading& dvl) {
-  if (dvl.status != DvlStatus::kBottomLock) return;
-  for (const faults::Fault* f : schedule.active("dvl", t_us))
-    if (f->kind == faults::Kind::kDropout) dvl.status = DvlStatus::kDropout;
-  if (dvl.status != DvlStatus::kBottomLock) return;
-  vector_faults(schedule, "dvl", t_us, dvl.velocity_body_mps, 0);
+  for (const faults::Fault* f : schedule.active("dvl", t_us)) {
+    if (f->kind != faults::Kind::kDropout) continue;
+    if (dvl.status == DvlStatus::kBottomLock) dvl.status = DvlStatus::kDropout;
+    dvl.water_track_valid = false;
+  }
+  if (dvl.status == DvlStatus::kBottomLock)
+    vector_faults(schedule, "dvl", t_us, dvl.velocity_body_mps, 0);
+  if (dvl.water_track_valid) vector_faults(schedule, "dvl", t_us, dvl.water_velocity_body_mps, 3);
 }
 
 void apply_faults(const faults::Schedule& schedule, int64_t t_us, DepthReading& depth) {

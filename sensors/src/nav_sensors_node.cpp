@@ -23,6 +23,7 @@ NavTruth truth_from_msg(const vehicle_state_t& s) {
   t.euler_rad = {s.roll_rad, s.pitch_rad, s.yaw_rad};
   t.velocity_body_mps = {s.u_mps, s.v_mps, s.w_mps};
   t.rate_body_radps = {s.p_radps, s.q_radps, s.r_radps};
+  t.current_ned_mps = {s.current_north_mps, s.current_east_mps, 0.0};
   return t;
 }
 
@@ -40,8 +41,9 @@ class NavSensorsNode : public runtime::NodeBase {
                                "two 100 Hz IMU samples of the previous tick interval "
                                "(angular rate, specific force; body frame)")),
         dvl_(add_output<dvl_t>("DVL", 5.0,
-                               "bottom-track velocity over ground at the DVL (body frame), "
-                               "altitude, lock status")),
+                               "bottom-track velocity over ground and water-track velocity "
+                               "through the water at the DVL (body frame), altitude, lock "
+                               "status")),
         depth_(add_output<depth_sensor_t>("DEPTH", 10.0, "pressure depth [m]")),
         att_(add_output<attitude_sensor_t>("ATTITUDE", 10.0,
                                            "roll, pitch and heading of the attitude sensor")) {}
@@ -105,6 +107,10 @@ class NavSensorsNode : public runtime::NodeBase {
         m.beams_locked = static_cast<int8_t>(r.beams_locked);
         m.altitude_m = r.altitude_m;
         for (int k = 0; k < 3; ++k) m.velocity_body_mps[k] = r.velocity_body_mps[k];
+        m.water_track_status =
+            r.water_track_valid ? dvl_t::WATER_TRACK_VALID : dvl_t::WATER_TRACK_INVALID;
+        for (int k = 0; k < 3; ++k)
+          m.water_velocity_body_mps[k] = r.water_track_valid ? r.water_velocity_body_mps[k] : 0.0;
       }
       dvl_.publish(m);
     }

@@ -139,3 +139,36 @@ def test_thesis_scenarios_pass_on_aided_inertial_navigation(scenario, tmp_path):
     assert m["completed"] and not m["collided"], m["stop_reason"]
     assert m["critical_violation_s"] == 0.0 and m["min_clearance_m"] >= 10.0
     assert m["nav_nees_above_fraction"] <= 0.05
+
+
+def test_current_estimated_from_the_water_track_and_crabbed_into(tmp_path):
+    """lawnmower_current on the filter: the DVL's water track gives the 0.3 m/s cross current,
+    and guidance crabbing into it (current_feedforward) removes most of plain LOS's steady
+    cross-track error (docs/navigation.md, "The current")."""
+    import yaml
+
+    _, ff = run("lawnmower_current_ains", "lawnmower_current_ains", "--no-plots")
+    assert ff["completed"] and not ff["collided"], ff["stop_reason"]
+    assert ff["nav_mode"] == "ains"
+    # The estimate: within 1 cm/s (RMS) of the truth after its 60 s of settling.
+    assert ff["nav_current_error_rms_mps"] < 0.01, ff["nav_current_error_rms_mps"]
+    assert ff["nav_current_error_max_mps"] < 0.03, ff["nav_current_error_max_mps"]
+    src = REPO / "config" / "scenarios" / "lawnmower_current_ains.yaml"
+    doc = yaml.safe_load(src.read_text())
+    doc["terrain"]["bottom"] = str(src.parent / doc["terrain"]["bottom"])
+    doc["gnc"]["guidance"]["current_feedforward"] = False
+    plain_yaml = tmp_path / "lawnmower_current_ains_plain.yaml"
+    plain_yaml.write_text(yaml.safe_dump(doc))
+    out = OUT / "lawnmower_current_ains_plain"
+    res = subprocess.run([str(SIL), "run", str(plain_yaml), "--out", str(out), "--host",
+                          "--no-plots"], capture_output=True, text=True, timeout=1200, env=ENV)
+    assert res.returncode == 0, res.stdout + res.stderr
+    plain = json.loads((out / "metrics.json").read_text())
+    assert plain["completed"], plain["stop_reason"]
+    # The estimate is the same with or without its use (the filter does not see guidance).
+    assert plain["nav_current_error_rms_mps"] < 0.01
+    # Plain LOS must crab through its aiming point: asin(0.3 / 2.05) needs atan(e / 15 m),
+    # e = 2.2 m. The feedforward crabs by itself (0.1 m here).
+    mid_ff, mid_plain = ff["xte_leg_middle_rms_m"], plain["xte_leg_middle_rms_m"]
+    assert 1.8 < mid_plain < 2.8, mid_plain
+    assert mid_ff < 0.3, mid_ff

@@ -14,7 +14,8 @@ TICK = 20000
 def craft(path, nav_status=True, ticks=5001):
     """100 s north at 2 m/s (200 m). STATE_EST at tick k is the truth of tick k-1 plus
     (0.002 t north, 0.3 east, -0.1 down) [m]; NAV_STATUS at 10 Hz with a diagonal
-    covariance: position sigma 0.5 m, velocity 0.01 m/s, attitude 0.001 rad."""
+    covariance: position sigma 0.5 m, velocity 0.01 m/s, attitude 0.001 rad. A 0.3 m/s
+    current to the east, estimated as 0 before 30 s, 0.28 m/s to 80 s, 0.31 m/s after."""
     ev = []
 
     def put(ch, m, ut):
@@ -26,6 +27,7 @@ def craft(path, nav_status=True, ticks=5001):
         ut, t = k * TICK, k * TICK * 1e-6
         s = T("vehicle_state_t")()
         s.north_m, s.depth_m, s.u_mps = 2.0 * t, 50.0, 2.0
+        s.current_east_mps = 0.3
         put("STATE_TRUTH", s, ut)
         if k == 0:
             continue
@@ -33,6 +35,7 @@ def craft(path, nav_status=True, ticks=5001):
         e = T("vehicle_state_t")()
         e.north_m = 2.0 * tp - 0.002 * tp
         e.east_m, e.depth_m, e.u_mps = -0.3, 50.1, 2.0
+        e.current_east_mps = 0.0 if tp < 30 else 0.28 if tp < 80 else 0.31
         put("STATE_EST", e, ut)
         if nav_status and k % 5 == 0:
             n = T("nav_status_t")()
@@ -66,6 +69,9 @@ def test_navigation_error_and_drift_per_distance(tmp_path):
     assert m["nav_horizontal_sigma3_max_m"] == pytest.approx(3.0 * math.hypot(0.5, 0.5))
     assert m["nav_dvl_outage_max_s"] == pytest.approx(30.0)
     assert m["nav_dvl_updates"] == 500 and m["nav_rejected_updates"] == 3
+    # The current from 60 s on: 0.02 m/s off for 20 s, then 0.01 m/s for 20 s.
+    assert m["nav_current_error_max_mps"] == pytest.approx(0.02, rel=1e-6)
+    assert m["nav_current_error_rms_mps"] == pytest.approx(math.sqrt((4e-4 + 1e-4) / 2), rel=0.01)
 
 
 def test_ideal_navigation_without_nav_status_scores_zero_error(tmp_path):

@@ -179,6 +179,49 @@ TEST(NavSensors, DvlDropsOutOnSteepSlopesAndUnderManoeuvres) {
   EXPECT_NEAR(lost / 2000.0, 0.2, 0.03);
 }
 
+TEST(NavSensors, DvlWaterTrackIsTheVelocityThroughTheWater) {
+  NavSensorSpec spec = repo_spec();
+  spec.dvl.ping_loss_probability = 0.0;
+  spec.dvl.scale_error_sigma = 0.0;
+  NavSensors s(spec, 7);
+  const World flat = World::flat(200.0);
+  // Heading east at 2 m/s over ground with a 0.5 m/s current from the south-west (north
+  // 0.3, east 0.4), yawing at 0.05 rad/s: through the water the DVL moves at
+  // v_ground + omega x r - R^T c.
+  NavTruth t = level(0, 100.0);  // 100 m above the floor: no bottom lock, water track still
+  t.euler_rad = {0.0, 0.0, 90.0 * kDeg};
+  t.rate_body_radps = {0.0, 0.0, 0.05};
+  t.current_ned_mps = {0.3, 0.4, 0.0};
+  const Vector3d want =
+      t.velocity_body_mps + t.rate_body_radps.cross(spec.dvl.position_body_m) -
+      auvsil::math::rotation_body_to_ned(0.0, 0.0, 90.0 * kDeg).transpose() * t.current_ned_mps;
+  EXPECT_NEAR(want.x(), 2.0 - 0.4, 1e-12);   // the current's east part is along the bow
+  EXPECT_NEAR(want.y(), 0.3 - 0.05, 1e-12);  // its north part is on the port beam: + sway
+  Vector3d sum = Vector3d::Zero(), sq = Vector3d::Zero();
+  const int n = 2000;
+  for (int i = 0; i < n; ++i) {
+    const DvlReading r = s.dvl(t, flat);
+    ASSERT_EQ(r.status, DvlStatus::kNoLock);
+    ASSERT_TRUE(r.water_track_valid);
+    sum += r.water_velocity_body_mps - want;
+    sq += (r.water_velocity_body_mps - want).cwiseAbs2();
+  }
+  const double sigma = spec.dvl.water_track_noise_sigma_mps;
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(sum[k] / n, 0.0, 4.0 * sigma / std::sqrt(n));
+    EXPECT_NEAR(std::sqrt(sq[k] / n), sigma, 0.1 * sigma);
+  }
+  // The water track draws from its own stream: the bottom track's noise is the same with
+  // or without it.
+  NavSensorSpec quiet = spec;
+  quiet.dvl.water_track_noise_sigma_mps = 0.0;
+  NavSensors a(spec, 9), b(quiet, 9);
+  for (int i = 0; i < 20; ++i) {
+    const NavTruth low = level(0, 150.0);
+    EXPECT_EQ(a.dvl(low, flat).velocity_body_mps, b.dvl(low, flat).velocity_body_mps);
+  }
+}
+
 TEST(NavSensors, DepthAndHeadingCarryTheirRunBias) {
   NavSensorSpec spec = repo_spec();
   NavSensors s(spec, 11);
@@ -224,8 +267,10 @@ TEST(NavSensors, FaultsReachTheSensors) {
   ASSERT_EQ(d.status, DvlStatus::kBottomLock);
   apply_faults(sch, 500000, d);
   EXPECT_EQ(d.status, DvlStatus::kBottomLock);  // before the window
+  ASSERT_TRUE(d.water_track_valid);
   apply_faults(sch, 1500000, d);
   EXPECT_EQ(d.status, DvlStatus::kDropout);
+  EXPECT_FALSE(d.water_track_valid);  // a lost ping has no water track either
   auto imu = s.imu(level(0, 50.0), level(20000, 50.0));
   apply_faults(sch, 1500000, imu);
   EXPECT_NEAR(imu[1].angular_rate_radps.z(), 0.01, 1e-12);

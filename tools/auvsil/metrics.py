@@ -282,6 +282,7 @@ def compute_metrics(log, scenario=None, wall_time_s: float | None = None,
     # --- cross-track error on waypoint legs in transit -----------------------
     st = _state(log)
     xte, w_x = np.zeros(0), np.zeros(0)
+    mid, w_mid = np.zeros(0), np.zeros(0)
     if len(gd):
         if st is not None:
             x_t, x = _series(st)
@@ -297,6 +298,11 @@ def compute_metrics(log, scenario=None, wall_time_s: float | None = None,
                 e_all = cross_track(x("north_m"), x("east_m"), n0, e0, n1, e1)
             ok &= np.isfinite(e_all)
             dur = hold_durations(x_t, t_end)
+            # The middle half of legs of 100 m or more: the steady error, turns left out.
+            with np.errstate(invalid="ignore", divide="ignore"):
+                along = ((x("north_m") - n0) * (n1 - n0) + (x("east_m") - e0) * (e1 - e0)) / leg
+            middle = ok & (leg >= 100.0) & (along > 0.25 * leg) & (along < 0.75 * leg)
+            mid, w_mid = e_all[middle], dur[middle]
         else:
             e_all = g("cross_track_m")
             ok = (g("waypoint_index") >= 0) & (g("mission_complete") == 0) & np.isfinite(e_all)
@@ -305,6 +311,7 @@ def compute_metrics(log, scenario=None, wall_time_s: float | None = None,
         xte, w_x = e_all[ok], dur[ok]
     m["xte_rms_m"] = _rms(xte, w_x)
     m["xte_max_m"] = _f(np.max(np.abs(xte))) if len(xte) else None
+    m["xte_leg_middle_rms_m"] = _rms(mid, w_mid)
 
     # --- altitude error where altitude control was asked ---------------------
     alt_err, w_a = np.zeros(0), np.zeros(0)
@@ -506,6 +513,11 @@ def nav_nees(log: Log, err: dict | None = None) -> dict | None:
             "since_dvl_s": ns["since_dvl_s"][ok][good], "error_m": e[:, :3]}
 
 
+# The current estimate is scored from this time on: twice the estimator's 30 s time
+# constant (config/gnc/gnc.yaml, navigation.current_estimator).
+CURRENT_SETTLE_S = 60.0
+
+
 def nav_metrics(log: Log) -> dict:
     """Navigation error keys (docs/metrics.md "Navigation"); None where not computable."""
     m: dict = {"nav_mode": "ains" if len(log.get("NAV_STATUS")) else "ideal"}
@@ -515,7 +527,8 @@ def nav_metrics(log: Log) -> dict:
             "nav_horizontal_max_error_per_distance", "nav_vertical_drift_per_distance",
             "nav_nees_mean", "nav_nees_in_bounds_fraction", "nav_nees_above_fraction",
             "nav_horizontal_sigma3_max_m", "nav_within_3sigma_fraction", "nav_dvl_outage_max_s",
-            "nav_dvl_updates", "nav_rejected_updates", "nav_gate_resets")
+            "nav_dvl_updates", "nav_rejected_updates", "nav_gate_resets",
+            "nav_current_error_rms_mps", "nav_current_error_max_mps")
     m.update({k: None for k in keys})
     err = nav_errors(log)
     if err is None or not len(err["t_s"]):
@@ -533,6 +546,15 @@ def nav_metrics(log: Log) -> dict:
         m["nav_horizontal_drift_per_distance"] = _f(h[-1] / d)
         m["nav_horizontal_max_error_per_distance"] = _f(np.max(h) / d)
         m["nav_vertical_drift_per_distance"] = _f(v[-1] / d)
+    # The current in STATE_EST against the truth's, once the estimator has settled.
+    est, tru = log.get("STATE_EST"), log.get("STATE_TRUTH")
+    ei, ti = err["est_index"], err["truth_index"]
+    ce = np.hypot(tru["current_north_mps"][ti] - est["current_north_mps"][ei],
+                  tru["current_east_mps"][ti] - est["current_east_mps"][ei])
+    late = (err["t_s"] >= CURRENT_SETTLE_S) & np.isfinite(ce)
+    if np.any(late):
+        m["nav_current_error_rms_mps"] = _f(np.sqrt(np.mean(ce[late] ** 2)))
+        m["nav_current_error_max_mps"] = _f(np.max(ce[late]))
     nn = nav_nees(log, err)
     if nn is not None and len(nn["nees"]):
         x = nn["nees"]

@@ -46,7 +46,7 @@ NavSensorSpec parse_nav_sensor_spec(const config::Node& root) {
     const config::Node d = root.child("dvl");
     d.only_keys({"position_body_m", "beam_angle_deg", "min_altitude_m", "max_altitude_m",
                  "noise_sigma_mps", "scale_error_sigma", "max_incidence_deg", "max_rate_degps",
-                 "ping_loss_probability"});
+                 "ping_loss_probability", "water_track_noise_sigma_mps"});
     s.dvl.position_body_m = vec3(d, "position_body_m", 10.0);
     s.dvl.beam_angle_rad = d.number("beam_angle_deg", 10.0, 45.0) * kDeg;
     s.dvl.min_altitude_m = d.number("min_altitude_m", 0.0, 100.0);
@@ -58,6 +58,7 @@ NavSensorSpec parse_nav_sensor_spec(const config::Node& root) {
     s.dvl.max_incidence_rad = d.number("max_incidence_deg", 10.0, 90.0) * kDeg;
     s.dvl.max_rate_radps = d.number("max_rate_degps", 1.0, 360.0) * kDeg;
     s.dvl.ping_loss_probability = d.number("ping_loss_probability", 0.0, 1.0);
+    s.dvl.water_track_noise_sigma_mps = d.number("water_track_noise_sigma_mps", 0.0, 1.0);
   }
   {
     const config::Node d = root.child("depth");

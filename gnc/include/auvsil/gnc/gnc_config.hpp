@@ -8,6 +8,7 @@
 #include "auvsil/gnc/ains.hpp"
 #include "auvsil/gnc/autopilot.hpp"
 #include "auvsil/gnc/bottom_follower.hpp"
+#include "auvsil/gnc/current_estimator.hpp"
 #include "auvsil/gnc/guidance.hpp"
 #include "auvsil/gnc/navigation.hpp"
 #include "auvsil/vehicle/params_yaml.hpp"
@@ -39,7 +40,8 @@ struct GncConfig {
   double safe_speed_mps = 1.0;
   double fallback_altitude_m = 20.0;  // altitude reference before the first leg (no waypoint)
   NavigationMode navigation_mode = NavigationMode::kIdeal;
-  NavigationConfig navigation;  // ideal navigation's noise and bias
+  NavigationConfig navigation;     // ideal navigation's noise and bias
+  CurrentEstimatorConfig current;  // ains: the current from the DVL's water track
   AinsTuning ains;
   LosConfig los;
   AutopilotConfig autopilot;

@@ -6,6 +6,11 @@
 // Pavlov and Pettersen 2008) removes the steady cross-track error a constant
 // current leaves: psi_d = psi_leg - atan((e + sigma y_int) / m),
 // y_int' = m e / ((e + sigma y_int)^2 + m^2).
+// Optional current feedforward: with a current estimate (current_estimator.hpp) the LOS
+// direction is taken as the course over ground to fly, and the heading reference crabs
+// into the current: psi_d = chi_d - asin(c_perp / U_w), c_perp the current's component to
+// starboard of chi_d, U_w the speed through the water (so U_w sin(psi_d - chi_d) + c_perp = 0).
+// Integral LOS then integrates only what the estimate leaves.
 #pragma once
 
 #include <vector>
@@ -29,6 +34,15 @@ struct LosConfig {
   // Switch also when the along-track distance passes the leg's end (the vehicle
   // missed the circle); keeps a mission going in strong currents.
   bool switch_past_leg_end = true;
+  bool current_feedforward = false;  // crab into the estimated current (above)
+  double max_crab_rad = 0.7854;      // |psi_d - chi_d| limit [rad] (45 deg)
+};
+
+// The current as the guidance sees it (the navigation's estimate), NED, SI.
+struct CurrentInput {
+  double north_mps = 0.0, east_mps = 0.0;
+  double speed_through_water_mps = 0.0;  // horizontal
+  bool valid = false;
 };
 
 struct LosOutput {
@@ -40,10 +54,15 @@ struct LosOutput {
   double distance_to_waypoint_m = 0.0;
   double yaw_ref_rad = 0.0;      // unwrapped, nearest to the vehicle's unwrapped heading
   double leg_heading_rad = 0.0;  // theta_wp
+  double crab_rad = 0.0;         // psi_d - chi_d from the current feedforward (0 without)
   double altitude_ref_m = 0.0;
   bool mission_complete = false;
   bool switched = false;  // a new leg began at this update
 };
+
+// The crab angle psi_d - chi_d that makes good the course chi_rad through the current
+// (0 for an invalid current or below 0.5 m/s through the water), limited to max_crab_rad.
+double crab_angle_rad(double chi_rad, const CurrentInput& current, double max_crab_rad);
 
 // Along/cross-track of a point relative to a leg (eq. 6.1.1).
 void along_cross_track(double start_n, double start_e, double end_n, double end_e, double n,
@@ -57,7 +76,9 @@ class LosGuidance {
               std::vector<LosWaypoint> waypoints);
 
   // vehicle_yaw_rad may be wrapped; the guidance tracks its own unwrapped copy.
-  LosOutput update(double north_m, double east_m, double vehicle_yaw_rad, double dt_s);
+  // `current` is used only with current_feedforward and current.valid.
+  LosOutput update(double north_m, double east_m, double vehicle_yaw_rad, double dt_s,
+                   const CurrentInput& current = {});
 
   // Moves on past waypoint `index` when it is the active one (the CAS declared it
   // unreachable, thesis ch. 13); the next leg starts from the skipped waypoint.

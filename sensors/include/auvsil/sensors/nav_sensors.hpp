@@ -36,6 +36,7 @@ struct NavTruth {
   Eigen::Vector3d euler_rad = Eigen::Vector3d::Zero();  // roll, pitch, yaw
   Eigen::Vector3d velocity_body_mps = Eigen::Vector3d::Zero();
   Eigen::Vector3d rate_body_radps = Eigen::Vector3d::Zero();
+  Eigen::Vector3d current_ned_mps = Eigen::Vector3d::Zero();  // the water's velocity over ground
 };
 bool finite(const NavTruth& t);
 
@@ -52,6 +53,10 @@ struct DvlReading {
   double altitude_m = -1.0;
   int beams_locked = 0;
   DvlStatus status = DvlStatus::kNoLock;
+  // Water track: velocity of the mount point through the water (over ground minus the
+  // current), body frame; valid unless the ping was lost.
+  Eigen::Vector3d water_velocity_body_mps = Eigen::Vector3d::Zero();
+  bool water_track_valid = false;
 };
 struct DepthReading {
   int64_t valid_utime_us = 0;
@@ -94,13 +99,17 @@ class NavSensors {
   NavSensorSpec spec_;
   NavSensorErrors err_;
   std::mt19937_64 rng_;
+  // The water track draws from its own stream, so adding it left the other sensors' draws
+  // (and every earlier run's bottom-track noise) as they were.
+  std::mt19937_64 water_rng_;
   std::normal_distribution<double> unit_{0.0, 1.0};
   std::uniform_real_distribution<double> uniform_{0.0, 1.0};
 };
 
 // Faults on the navigation sensors (docs/faults.md), applied by the emulator's node:
 // imu_gyro / imu_accel bias [rad/s or m/s^2 on every axis], noise (sigma), scale;
-// dvl dropout (no velocity), bias [m/s on every axis], noise, scale;
+// dvl dropout (no velocity, bottom or water track), bias [m/s on every axis], noise, scale
+// (on both tracks);
 // depth_sensor dropout, bias [m], noise, stuck [m]; heading_sensor dropout, bias [rad], noise.
 void apply_faults(const faults::Schedule& schedule, int64_t t_us, std::array<ImuSample, 2>& imu);
 void apply_faults(const faults::Schedule& schedule, int64_t t_us, DvlReading& dvl);

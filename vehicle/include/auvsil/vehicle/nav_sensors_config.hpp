@@ -40,6 +40,7 @@ struct DvlSpec {
   double max_incidence_rad = math::deg_to_rad(60.0);
   double max_rate_radps = 0.349;
   double ping_loss_probability = 0.0;
+  double water_track_noise_sigma_mps = 0.0;  // water track's ping noise per body axis
 };
 struct DepthSpec {
   double noise_sigma_m = 0.0;

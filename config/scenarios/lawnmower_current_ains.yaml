@@ -1,0 +1,27 @@
+# lawnmower_current (0.3 m/s across the long legs) flown on the aided inertial navigation,
+# with guidance crabbing into the current it estimates from the DVL's water track
+# (docs/navigation.md, "Current"): the counterpart of integral LOS on a real vehicle.
+# Plain LOS keeps about 2 m of steady cross-track error on these legs.
+name: lawnmower_current_ains
+navigation: ains
+terrain:
+  bottom: terrain/flat_150m.asc
+start: {north_m: -20.0, east_m: 0.0, depth_m: 130.0, heading_deg: 0.0, speed_mps: 2.05}
+waypoints:
+  - {north_m: 300.0, east_m: 0.0, altitude_m: 20.0}
+  - {north_m: 300.0, east_m: 60.0, altitude_m: 20.0}
+  - {north_m: 0.0, east_m: 60.0, altitude_m: 20.0}
+  - {north_m: 0.0, east_m: 120.0, altitude_m: 20.0}
+  - {north_m: 300.0, east_m: 120.0, altitude_m: 20.0}
+cas:
+  enabled: true
+  critical_distance_m: 10.0
+  min_surface_distance_m: 15.0
+  reflexive_backtrack_m: 30.0
+  reflexive_climb_m: 30.0
+  edge_distance_m: 20.0
+current: {north_mps: 0.0, east_mps: 0.3}
+max_time_s: 1500
+seed: 1
+gnc:
+  guidance: {current_feedforward: true}
