@@ -8,7 +8,8 @@ navigation: ains
 terrain:
   bottom: terrain/flat_150m.asc
   outside: extend         # the flat floor beyond the grid's edge
-start: {north_m: -20.0, east_m: 0.0, depth_m: 130.0, heading_deg: 0.0, speed_mps: 2.05}
+start: {north_m: -20.0, east_m: 0.0, depth_m: 130.0, heading_deg: 0.0, speed_mps: 2.05,
+        launch_error_sigma_m: 0.5}   # the launch fix's error (gnc.yaml initial_position_sigma_m)
 waypoints:
   - {north_m: 1000.0, east_m: 0.0, altitude_m: 20.0}
   - {north_m: 1000.0, east_m: 100.0, altitude_m: 20.0}

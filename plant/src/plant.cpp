@@ -20,6 +20,14 @@ PlantState make_state(const Eigen::Vector3d& pos, double roll, double pitch, dou
   return s;
 }
 
+Eigen::Vector2d launch_error_m(double sigma_m, uint64_t seed) {
+  if (!(sigma_m > 0.0)) return Eigen::Vector2d::Zero();
+  std::mt19937_64 rng(seed ^ 0x4c41554e4348ull);  // "LAUNCH"
+  std::normal_distribution<double> n(0.0, sigma_m);
+  const double north = n(rng);
+  return {north, n(rng)};
+}
+
 std::array<double, 4> servo_step(const VehicleParams& p, const std::array<double, 4>& actual,
                                  const std::array<double, 4>& cmd, double dt) {
   std::array<double, 4> out{};

@@ -115,10 +115,14 @@ class PlantNode : public runtime::NodeBase {
     double speed = 2.05;
     uint64_t seed = 1;
     if (sc) {
-      s = make_state({sc->start.north_m, sc->start.east_m, sc->start.depth_m}, 0, 0,
-                     sc->start.heading_rad, Vector6d::Zero());
+      const Eigen::Vector2d off = launch_error_m(sc->start.launch_error_sigma_m, sc->seed);
+      s = make_state({sc->start.north_m + off.x(), sc->start.east_m + off.y(), sc->start.depth_m},
+                     0, 0, sc->start.heading_rad, Vector6d::Zero());
       speed = sc->start.speed_mps;
       seed = sc->seed;
+      if (off.squaredNorm() > 0.0)
+        std::fprintf(stderr, "plant: launched %.2f m north, %.2f m east of the planned start\n",
+                     off.x(), off.y());
     }
     if (!(speed >= 0.0) || speed > 4.0) {
       throw runtime::ConfigError((sc ? sc->file : std::string("scenario")) +

@@ -404,3 +404,24 @@ TEST(PlantLinearisation, MatchesThesisSection51) {
   EXPECT_NEAR(L.B(2, 0), p.fin_lift_matrix()(5, 0) * 2.0474 * 2.0474 / L.mass(2, 2), 1e-12);
   EXPECT_NEAR(L.propeller_rps, 2.65, 0.02);
 }
+
+TEST(PlantLaunch, LaunchErrorIsSeededNormalPerAxisAndZeroWithoutSigma) {
+  EXPECT_EQ(auvsil::plant::launch_error_m(0.0, 7), Eigen::Vector2d::Zero());
+  EXPECT_EQ(auvsil::plant::launch_error_m(0.5, 7), auvsil::plant::launch_error_m(0.5, 7));
+  EXPECT_NE(auvsil::plant::launch_error_m(0.5, 7), auvsil::plant::launch_error_m(0.5, 8));
+  // Over many seeds: zero mean, sigma per axis, the axes uncorrelated.
+  const int n = 4000;
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero(), sq = Eigen::Vector2d::Zero();
+  double cross = 0.0;
+  for (int s = 1; s <= n; ++s) {
+    const Eigen::Vector2d e = auvsil::plant::launch_error_m(0.5, static_cast<uint64_t>(s));
+    sum += e;
+    sq += e.cwiseAbs2();
+    cross += e.x() * e.y();
+  }
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_NEAR(sum[k] / n, 0.0, 4.0 * 0.5 / std::sqrt(n));
+    EXPECT_NEAR(std::sqrt(sq[k] / n), 0.5, 0.03);
+  }
+  EXPECT_NEAR(cross / n, 0.0, 4.0 * 0.25 / std::sqrt(n));
+}

@@ -49,11 +49,11 @@ def test_lawnmower_on_aided_inertial_navigation():
     assert m["nav_dvl_outage_max_s"] < 2.0
     assert m["nav_dvl_updates"] > 0.9 * 5 * m["sim_time_s"]
     # The filter is consistent: never over-confident (NEES, 9 dof, above its 97.5 % bound at
-    # under 5 % of samples) and mostly inside the two-sided 95 % interval; the rest lies
-    # below it because the vehicle starts exactly at the launch point the filter only
-    # knows to 0.5 m (test_ains checks both sides over a Monte Carlo with true start errors).
+    # under 5 % of samples) and mostly inside the two-sided 95 % interval (the launch put the
+    # vehicle 0.5 m, 1 sigma, off the plan the filter starts from; test_ains checks both
+    # sides over a Monte Carlo, test_nees_over_five_launches over seeds).
     assert m["nav_nees_above_fraction"] <= 0.05, m["nav_nees_above_fraction"]
-    assert m["nav_nees_in_bounds_fraction"] >= 0.7, m["nav_nees_in_bounds_fraction"]
+    assert m["nav_nees_in_bounds_fraction"] >= 0.85, m["nav_nees_in_bounds_fraction"]
     assert m["nav_nees_mean"] < metrics.NEES_BOUNDS[1]
     assert m["nav_within_3sigma_fraction"] >= 0.95
     assert (out / "navigation.png").stat().st_size > 10_000
@@ -77,10 +77,17 @@ def test_dvl_lost_for_five_minutes_error_grows_stays_bounded_and_is_reported(tmp
     nn = metrics.nav_nees(log, err)
     h = np.hypot(err["north_m"], err["east_m"])
     t = err["t_s"]
-    before = h[(t > 60) & (t < 120)].max()
+    # The error grows without the DVL (the change of the error vector from the start of each
+    # window: the launch error is a constant offset the filter cannot see) ...
+    e_ne = np.stack([err["north_m"], err["east_m"]], 1)
+
+    def growth(t0, t1):
+        w = (t >= t0) & (t < t1)
+        return np.max(np.linalg.norm(e_ne[w] - e_ne[np.flatnonzero(w)[0]], axis=1))
+
+    before, grown = growth(60, 120), growth(120, 420)
+    assert grown > 0.5 and grown > 5.0 * before, (before, grown)
     during = h[(t > 120) & (t < 420)]
-    # The error grows without the DVL ...
-    assert during.max() > 3.0 * before, (before, during.max())
     # ... and stays bounded: within the filter's 3 sigma (which it reports) and a few metres.
     s3 = np.hypot(nn["sigma3_m"][:, 0], nn["sigma3_m"][:, 1])
     k = np.searchsorted(t, nn["t_s"])
@@ -93,6 +100,36 @@ def test_dvl_lost_for_five_minutes_error_grows_stays_bounded_and_is_reported(tmp
     s_at = np.interp([119.0, 419.0, 540.0], nn["t_s"], s3)
     assert s_at[1] > 3.0 * s_at[0]
     assert s_at[2] < 1.2 * s_at[1]
+
+
+def test_nees_over_five_launches(tmp_path):
+    """lawnmower_ains with seeds 1..5 (sensor errors and the launch error drawn anew): the
+    NEES of each run is correlated in time (the position error hardly changes), so its
+    consistency shows over runs: pooled, inside the two-sided 95 % interval at >= 85 % of
+    the samples, above it at <= 3 %, and the mean near the 9 degrees of freedom."""
+    import yaml
+
+    src = REPO / "config" / "scenarios" / "lawnmower_ains.yaml"
+    inside, above, means = [], [], []
+    for seed in range(1, 6):
+        doc = yaml.safe_load(src.read_text())
+        doc["terrain"]["bottom"] = str(src.parent / doc["terrain"]["bottom"])
+        doc["seed"] = seed
+        path = tmp_path / f"lawnmower_ains_{seed}.yaml"
+        path.write_text(yaml.safe_dump(doc))
+        out = tmp_path / f"run{seed}"
+        res = subprocess.run([str(SIL), "run", str(path), "--out", str(out), "--host",
+                              "--no-plots"], capture_output=True, text=True, timeout=600, env=ENV)
+        assert res.returncode == 0, res.stdout + res.stderr
+        m = json.loads((out / "metrics.json").read_text())
+        assert m["completed"] and m["nav_within_3sigma_fraction"] >= 0.95, m
+        inside.append(m["nav_nees_in_bounds_fraction"])
+        above.append(m["nav_nees_above_fraction"])
+        means.append(m["nav_nees_mean"])
+    print("NEES per seed: in bounds", inside, "above", above, "mean", means)
+    assert np.mean(inside) >= 0.85, inside
+    assert np.mean(above) <= 0.03, above
+    assert 5.0 <= np.mean(means) <= 12.0, means
 
 
 @pytest.mark.skipif(os.environ.get("AUVSIL_LONG_TESTS") != "1",
@@ -118,6 +155,7 @@ def ains_variant(scenario: str, tmp_path):
         if key in doc["terrain"]:
             doc["terrain"][key] = str(src.parent / doc["terrain"][key])
     doc["navigation"] = "ains"
+    doc["start"]["launch_error_sigma_m"] = 0.5  # the launch fix's error, as lawnmower_ains
     out = tmp_path / f"{scenario}_ains.yaml"
     out.write_text(yaml.safe_dump(doc))
     return out

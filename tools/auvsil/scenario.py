@@ -37,6 +37,7 @@ class Start:
     depth_m: float = 0.0
     heading_rad: float = 0.0
     speed_mps: float = 0.0
+    launch_error_sigma_m: float = 0.0  # the plant starts this far off the plan (seeded)
 
 
 @dataclass
@@ -248,12 +249,14 @@ def parse_scenario(data: dict, file: Path) -> Scenario:
 
     origin = _origin(top)
     s = top.child("start")
-    s.only({"north_m", "east_m", "depth_m", "heading_deg", "speed_mps", "lat_deg", "lon_deg"})
+    s.only({"north_m", "east_m", "depth_m", "heading_deg", "speed_mps", "lat_deg", "lon_deg",
+            "launch_error_sigma_m"})
     north, east = _position(s, origin)
     start = Start(north, east,
                   s.number("depth_m", 0.0, 1000.0),
                   math.radians(s.number("heading_deg", -360.0, 360.0, 0.0)),
-                  s.number("speed_mps", 0.0, 3.0, 0.0))
+                  s.number("speed_mps", 0.0, 3.0, 0.0),
+                  s.number("launch_error_sigma_m", 0.0, 50.0, 0.0))
 
     wps = []
     raw_wps = data.get("waypoints") or []

@@ -91,12 +91,14 @@ Scenario load_scenario(const std::string& path) {
 
   Node start = top.child("start");
   refuse_geographic(start);
-  start.only_keys({"north_m", "east_m", "depth_m", "heading_deg", "speed_mps"});
+  start.only_keys(
+      {"north_m", "east_m", "depth_m", "heading_deg", "speed_mps", "launch_error_sigma_m"});
   s.start.north_m = start.number("north_m", -1e6, 1e6);
   s.start.east_m = start.number("east_m", -1e6, 1e6);
   s.start.depth_m = start.number("depth_m", 0.0, 1000.0);
   s.start.heading_rad = start.number_or("heading_deg", 0.0, -360.0, 360.0) * kDeg;
   s.start.speed_mps = start.number_or("speed_mps", 0.0, 0.0, 3.0);
+  s.start.launch_error_sigma_m = start.number_or("launch_error_sigma_m", 0.0, 0.0, 50.0);
 
   for (const Node& wp : top.sequence("waypoints")) {
     refuse_geographic(wp);
@@ -201,7 +203,9 @@ std::string scenario_json(const Scenario& s) {
     << ", \"east_m\": " << json_number(s.start.east_m)
     << ", \"depth_m\": " << json_number(s.start.depth_m)
     << ", \"heading_rad\": " << json_number(s.start.heading_rad)
-    << ", \"speed_mps\": " << json_number(s.start.speed_mps) << "},\n \"waypoints\": [";
+    << ", \"speed_mps\": " << json_number(s.start.speed_mps)
+    << ", \"launch_error_sigma_m\": " << json_number(s.start.launch_error_sigma_m)
+    << "},\n \"waypoints\": [";
   for (size_t i = 0; i < s.waypoints.size(); ++i) {
     const Waypoint& w = s.waypoints[i];
     o << (i ? ", " : "") << "[" << json_number(w.north_m) << ", " << json_number(w.east_m) << ", "

@@ -51,6 +51,11 @@ struct PlantState {
 PlantState make_state(const Eigen::Vector3d& pos_ned_m, double roll_rad, double pitch_rad,
                       double yaw_rad, const Vector6d& nu);
 
+// Where the launch put the vehicle relative to the planned start (scenario
+// start.launch_error_sigma_m): north and east, each N(0, sigma^2), drawn from the scenario
+// seed on a stream of its own; exactly 0 for sigma 0.
+Eigen::Vector2d launch_error_m(double sigma_m, uint64_t seed);
+
 // Servo and propeller limits (thesis 3.2.2): saturation, then rate limit over dt.
 std::array<double, 4> servo_step(const VehicleParams& p, const std::array<double, 4>& actual,
                                  const std::array<double, 4>& cmd, double dt_s);

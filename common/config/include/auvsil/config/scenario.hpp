@@ -25,6 +25,10 @@ struct StartPose {
   double depth_m = 0.0;
   double heading_rad = 0.0;
   double speed_mps = 0.0;
+  // The launch never puts the vehicle exactly on the plan: the plant starts at the planned
+  // position plus a seeded draw of this sigma per horizontal axis (0: exactly on it, the
+  // thesis). The navigation starts from the plan, so this is the launch fix's error.
+  double launch_error_sigma_m = 0.0;
 };
 
 struct Waypoint {
