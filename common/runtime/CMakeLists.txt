@@ -1,7 +1,7 @@
 # auvsil_runtime: the node runtime (lockstep driver, clock master, bus URLs, node main).
 add_library(auvsil_runtime STATIC
   src/node.cpp src/cli.cpp src/bus.cpp src/control_socket.cpp src/driver.cpp src/master.cpp src/main.cpp src/host.cpp
-  src/fault_replayer.cpp
+  src/fault_replayer.cpp src/run_info.cpp
   ${AUVSIL_LCM_DOCS_CPP})
 target_include_directories(auvsil_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(auvsil_runtime PUBLIC auvsil_lcmtypes auvsil_config auvsil_faults_lib Threads::Threads)

@@ -9,6 +9,8 @@
 //  - Clearance is checked every step and published every 5th; a touch of bottom, ice or
 //    surface ends the run ("collided with bottom" / "collided with ice" / "collided with
 //    surface").
+//  - RUN_INFO (the run's identity and geographic origin, from the scenario it flies) at tick 0
+//    and every 10 s of simulated time, so a cut log or a late viewer still finds it.
 //  - Leaving the bottom grid ends the run ("left the terrain grid ...", a failed run) unless
 //    the scenario's terrain.outside says what lies beyond it: past the edge the world would
 //    be invented (edge values extended for ever).
@@ -27,6 +29,7 @@
 #include "auvsil/plant/faults.hpp"
 #include "auvsil/plant/plant.hpp"
 #include "auvsil/runtime/node.hpp"
+#include "auvsil/runtime/run_info.hpp"
 #include "auvsil/vehicle/params_yaml.hpp"
 #include "auvsil/vehicle_state_t.hpp"
 #include "auvsil/world/scenario_world.hpp"
@@ -74,6 +77,10 @@ class PlantNode : public runtime::NodeBase {
         "STATE_TRUTH", 50.0, "true state at t_k (NED, Euler ZYX, body velocities)");
     clear_out_ = &add_output<clearance_t>("CLEARANCE_TRUTH", 10.0,
                                           "hull distance to bottom, ice, surface; contact");
+    run_info_out_ = &add_output<run_info_t>(
+        runtime::kRunInfoChannel, runtime::kRunInfoRateHz,
+        "the run's scenario name, seed, grid files and geographic origin (or none) with its "
+        "local frame; at tick 0 and every 10 s");
   }
 
   std::vector<std::pair<std::string, std::string>> options() const override {
@@ -155,6 +162,9 @@ class PlantNode : public runtime::NodeBase {
           ClearanceModel::flat(10000.0, std::nullopt, hull, settings_.clearance_max_distance_m));
     }
     if (sc) check_geometry(*sc, s);
+    run_info_ = runtime::make_run_info(sc ? &*sc : nullptr);
+    if (const std::string why = runtime::run_info_problem(run_info_); !why.empty())
+      throw runtime::ConfigError((sc ? sc->file : std::string("scenario")) + ": RUN_INFO: " + why);
   }
 
   // A start whose hull is already in the bottom, the ice or the surface would end the run at
@@ -202,6 +212,7 @@ class PlantNode : public runtime::NodeBase {
 
   void step(const runtime::TickContext& ctx) override {
     const double t = ctx.t_s();
+    if (ctx.due(runtime::kRunInfoRateHz)) run_info_out_->publish(run_info_);
     if (cmd_in_->has()) {
       const auto& m = cmd_in_->latest();
       if (m.utime != last_cmd_utime_) {
@@ -315,6 +326,8 @@ class PlantNode : public runtime::NodeBase {
   runtime::Input<actuator_cmd_t>* cmd_in_ = nullptr;
   runtime::Output<vehicle_state_t>* state_out_ = nullptr;
   runtime::Output<clearance_t>* clear_out_ = nullptr;
+  runtime::Output<run_info_t>* run_info_out_ = nullptr;
+  run_info_t run_info_;
   VehicleParams params_;
   PlantNodeSettings settings_;
   std::unique_ptr<Plant> plant_;

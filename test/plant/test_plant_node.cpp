@@ -11,6 +11,7 @@
 #include "auvsil/actuator_cmd_t.hpp"
 #include "auvsil/clearance_t.hpp"
 #include "auvsil/plant/plant_node.hpp"
+#include "auvsil/run_info_t.hpp"
 #include "auvsil/runtime/host.hpp"
 #include "auvsil/vehicle_state_t.hpp"
 
@@ -36,7 +37,8 @@ class CmdNode : public runtime::NodeBase {
   runtime::Output<actuator_cmd_t>* out_ = nullptr;
 };
 
-std::string write_scenario(const std::string& name, double depth_m, double current_east) {
+std::string write_scenario(const std::string& name, double depth_m, double current_east,
+                           const std::string& extra = "") {
   const auto dir = std::filesystem::temp_directory_path() / ("auvsil_plant_test_" + name);
   std::filesystem::create_directories(dir);
   const auto path = dir / "scenario.yaml";
@@ -47,7 +49,8 @@ std::string write_scenario(const std::string& name, double depth_m, double curre
                       << ", heading_deg: 90.0, speed_mps: 2.05}\n"
                       << "waypoints:\n  - {north_m: 180.0, east_m: 0.0, altitude_m: 20.0}\n"
                       << "current: {north_mps: 0.0, east_mps: " << current_east << "}\n"
-                      << "max_time_s: 300\nseed: 3\n";
+                      << "max_time_s: 300\nseed: 3\n"
+                      << extra;
   return path.string();
 }
 
@@ -55,6 +58,7 @@ struct Run {
   runtime::RunSummary summary;
   std::vector<vehicle_state_t> states;
   std::vector<clearance_t> clearances;
+  std::vector<run_info_t> run_infos;
   plant::PlantNodeCounters counters;
 };
 
@@ -70,6 +74,9 @@ Run run(const std::string& scenario, double max_time_s,
     } else if (ch == "CLEARANCE_TRUTH") {
       clearance_t m;
       if (m.decode(data, 0, size) > 0) r.clearances.push_back(m);
+    } else if (ch == "RUN_INFO") {
+      run_info_t m;
+      if (m.decode(data, 0, size) > 0) r.run_infos.push_back(m);
     }
   };
   runtime::Host host(opt);
@@ -150,4 +157,29 @@ TEST(PlantNode, SameScenarioSameStates) {
     EXPECT_EQ(a.states[i].yaw_rad, b.states[i].yaw_rad);
   }
   EXPECT_GT(std::abs(a.states.back().r_radps), 1e-4);
+}
+
+TEST(PlantNode, PublishesRunInfoAtTickZeroAndEveryTenSeconds) {
+  const auto hold = [](int64_t) { return cmd(0.0, 2.65); };
+  const auto geo =
+      run(write_scenario("geo", 60.0, 0.0, "origin: {lat_deg: 63.4305, lon_deg: 10.3951}\n"), 20.5,
+          hold);
+  ASSERT_EQ(geo.summary.status, "ended") << geo.summary.reason;
+  ASSERT_EQ(geo.run_infos.size(), 3u);  // t = 0, 10, 20 s
+  for (size_t i = 0; i < geo.run_infos.size(); ++i) {
+    const run_info_t& m = geo.run_infos[i];
+    EXPECT_EQ(m.utime, static_cast<int64_t>(i) * 10'000'000);
+    EXPECT_EQ(m.scenario_name, "geo");
+    EXPECT_EQ(m.seed, 3);
+    EXPECT_EQ(m.bottom_grid, "flat_150m.asc");
+    EXPECT_EQ(m.ice_grid, "");
+    EXPECT_EQ(m.origin_kind, run_info_t::ORIGIN_WGS84);
+    EXPECT_EQ(m.origin_lat_deg, 63.4305);
+    EXPECT_EQ(m.origin_lon_deg, 10.3951);
+    EXPECT_EQ(m.frame_proj.rfind("+proj=tmerc +lat_0=63.4305 +lon_0=10.3951 +k=1 ", 0), 0u);
+  }
+  const auto metres = run(write_scenario("metres", 60.0, 0.0), 0.5, hold);
+  ASSERT_EQ(metres.run_infos.size(), 1u);
+  EXPECT_EQ(metres.run_infos[0].origin_kind, run_info_t::ORIGIN_NONE);
+  EXPECT_EQ(metres.run_infos[0].frame_proj, "");
 }

@@ -147,6 +147,12 @@ Scenario load_scenario(const std::string& path) {
                              static_cast<uint64_t>(me.integer_or(
                                  "seed", static_cast<int64_t>(s.seed), 0, (int64_t{1} << 53)))};
   }
+  if (top.has("origin")) {
+    // The same ranges as auvsil.scenario (and auvsil.charts.LocalFrame).
+    const Node o = top.child("origin");
+    o.only_keys({"lat_deg", "lon_deg"});
+    s.origin = GeoOrigin{o.number("lat_deg", -85.0, 85.0), o.number("lon_deg", -180.0, 360.0)};
+  }
   if (top.has("nav_sensors") && !top.child("nav_sensors").is_map())
     throw ConfigError(top.where("nav_sensors") +
                       ": must be a map (keys of sensors/navigation.yaml)");
@@ -216,6 +222,11 @@ std::string scenario_json(const Scenario& s) {
     << ", \"navigation\": " << opt(s.navigation) << ", \"model_error\": ";
   if (s.model_error)
     o << "[" << json_number(s.model_error->fraction) << ", " << s.model_error->seed << "]";
+  else
+    o << "null";
+  o << ", \"origin\": ";
+  if (s.origin)
+    o << "[" << json_number(s.origin->lat_deg) << ", " << json_number(s.origin->lon_deg) << "]";
   else
     o << "null";
   o << ",\n \"reference_steps\": [";

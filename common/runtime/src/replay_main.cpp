@@ -33,9 +33,11 @@
 #include "auvsil/clearance_t.hpp"
 #include "auvsil/fault_t.hpp"
 #include "auvsil/guidance_t.hpp"
+#include "auvsil/run_info_t.hpp"
 #include "auvsil/runtime/cli.hpp"
 #include "auvsil/runtime/lockstep.hpp"
 #include "auvsil/runtime/node.hpp"
+#include "auvsil/runtime/run_info.hpp"
 #include "auvsil/sim_silent_t.hpp"
 #include "auvsil/sonar_image_t.hpp"
 #include "auvsil/sonar_ranges_t.hpp"
@@ -81,6 +83,7 @@ class LogReplayer : public NodeBase {
     const std::string what = "from the log at its recorded utime, unless --skip-channels names it";
     add_output<vehicle_state_t>("STATE_TRUTH", 0.0, what);
     add_output<clearance_t>("CLEARANCE_TRUTH", 0.0, what);
+    add_output<run_info_t>(kRunInfoChannel, 0.0, what);
     add_output<sonar_ranges_t>("SONAR_RANGES", 0.0, what);
     add_output<sonar_truth_t>("SONAR_TRUTH", 0.0, what);
     add_output<sonar_image_t>("FLS_IMAGE", 0.0, what);

@@ -55,6 +55,13 @@ struct ReferenceStep {
   double roll_rad = 0.0;
 };
 
+// The scenario's `origin`: the WGS 84 position of north_m = east_m = 0 of its frame (transverse
+// Mercator centred on it, docs/charts.md). Absent: the scenario's metres have no place on Earth.
+struct GeoOrigin {
+  double lat_deg = 0.0;  // [-85, 85]
+  double lon_deg = 0.0;  // [-180, 360]
+};
+
 struct Scenario {
   std::string file;  // absolute path of the scenario file
   std::string dir;   // its folder
@@ -84,6 +91,7 @@ struct Scenario {
   };
   std::optional<ModelError> model_error;
   std::vector<ReferenceStep> reference_steps;
+  std::optional<GeoOrigin> origin;
   // Optional per-process override blocks ("plant", "sonar", "gnc", "nav_sensors"); absent = empty.
   std::optional<Node> block(const std::string& process) const;
 
