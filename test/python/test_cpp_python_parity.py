@@ -201,6 +201,7 @@ def python_view(path) -> dict:
         "seed": s.seed, "autopilot": s.autopilot, "autopilot_priority": s.autopilot_priority,
         "sensor_profile": s.sensor_profile, "navigation": s.navigation,
         "model_error": list(s.model_error) if s.model_error else None,
+        "origin": list(s.origin) if s.origin else None,
         "reference_steps": [[r["t_s"], r["yaw_rad"], r["pitch_rad"], r["roll_rad"]]
                             for r in s.reference_steps],
         "blocks": [b for b in ("plant", "design_model", "sonar", "gnc", "nav", "nav_sensors",
@@ -327,6 +328,15 @@ SCENARIO_CASES = _CAS_EDGES + [
     (("reference_steps",), [{"t_s": 5, "yaw_deg": 30, "pitch_deg": -5}], True),
     (("reference_steps",), [{"t_s": 5, "pitch_deg": 70}], False),
     (("unknown_block",), {}, False),
+    (("origin",), {"lat_deg": 48.2389, "lon_deg": -125.7833}, True),
+    (("origin",), {"lat_deg": -85.0, "lon_deg": 360.0}, True),
+    (("origin",), {"lat_deg": 95.0, "lon_deg": 5.0}, False),
+    (("origin",), {"lat_deg": float("nan"), "lon_deg": 5.0}, False),
+    (("origin",), {"lat_deg": 60.0, "lon_deg": float("inf")}, False),
+    (("origin",), {"lat_deg": 60.0, "lon_deg": -180.5}, False),
+    (("origin",), {"lat_deg": 60.0}, False),
+    (("origin",), {"lat_deg": 60.0, "lon_deg": 5.0, "alt_m": 1.0}, False),
+    (("origin",), 60.0, False),
 ]
 
 

@@ -1,10 +1,11 @@
 """Live plot of a running (or replayed) run: ``python -m auvsil.live [--url URL]``.
 
 Subscribes STATE_TRUTH (position, depth; STATE_EST when no truth is heard),
-CLEARANCE_TRUTH and GUIDANCE (altitude and its reference), CAS_STATUS (mode)
-and FLS_IMAGE (the latest picture), and redraws a matplotlib figure a few
-times a second: top view with the path coloured by CAS mode, altitude and
-depth over simulated time, the CAS mode timeline and the latest FLS image.
+CLEARANCE_TRUTH and GUIDANCE (altitude and its reference), CAS_STATUS (mode),
+FLS_IMAGE (the latest picture) and RUN_INFO (scenario name and geographic origin, repeated
+every 10 s of simulated time, so a viewer that joins late still gets it), and redraws a
+matplotlib figure a few times a second: top view with the path coloured by CAS mode, altitude
+and depth over simulated time, the CAS mode timeline and the latest FLS image.
 
 Replaying a log on a fresh bus:
 
@@ -50,9 +51,12 @@ class LiveState:
         self.reason = ""
         self.fls = None  # (utime, sonar_image_t, configuration)
         self.last_msg_wall = None
+        self.scenario_name = None
+        self.origin = None  # (lat_deg, lon_deg) from RUN_INFO
         self.T = {k: lcm_type(v) for k, v in (
             ("state", "vehicle_state_t"), ("clearance", "clearance_t"),
-            ("guidance", "guidance_t"), ("cas", "cas_status_t"), ("image", "sonar_image_t"))}
+            ("guidance", "guidance_t"), ("cas", "cas_status_t"), ("image", "sonar_image_t"),
+            ("run_info", "run_info_t"))}
 
     def handle(self, channel: str, data: bytes):
         self.counts[channel] = self.counts.get(channel, 0) + 1
@@ -88,6 +92,16 @@ class LiveState:
                 self.mode_t.append(m.utime * 1e-6)
                 self.mode.append(int(m.mode))
                 self.mode_name, self.reason = m.mode_name, m.reason
+            elif channel == "RUN_INFO":
+                from .run_info import ORIGIN_WGS84, message_problem
+
+                m = self.T["run_info"].decode(data)
+                if message_problem(m):
+                    self.bad += 1
+                    return
+                self.scenario_name = m.scenario_name
+                self.origin = ((m.origin_lat_deg, m.origin_lon_deg)
+                               if m.origin_kind == ORIGIN_WGS84 else None)
             elif channel == "FLS_IMAGE":
                 m = self.T["image"].decode(data)
                 if m.encoding.lower() in ("png", "png-polar"):
@@ -105,6 +119,8 @@ class LiveState:
             s["last_altitude_m"] = self.alt[-1]
         s["modes_seen"] = sorted({MODE_NAMES.get(m, str(m)) for m in self.mode})
         s["fls_utime"] = self.fls[0] if self.fls else None
+        s["scenario"] = self.scenario_name
+        s["origin"] = list(self.origin) if self.origin else None
         return s
 
 
@@ -141,8 +157,11 @@ class LiveFigure:
             ax.set_aspect("equal", adjustable="datalim")
         ax.set_xlabel("east [m]")
         ax.set_ylabel("north [m]")
-        ax.set_title(f"{s.state_channel or 'no state yet'}"
-                     + (f"  t = {s.t[-1]:.1f} s" if s.t else ""))
+        ax.set_title((f"{s.scenario_name}: " if s.scenario_name else "")
+                     + f"{s.state_channel or 'no state yet'}"
+                     + (f"  t = {s.t[-1]:.1f} s" if s.t else "")
+                     + (f"\norigin {s.origin[0]:.5f}, {s.origin[1]:.5f} deg" if s.origin
+                        else ""), fontsize=9)
         ax.grid(alpha=0.3)
 
         ax = self.ax_alt
@@ -238,7 +257,7 @@ def main(argv=None) -> int:
         return 2
     state = LiveState()
     for ch in ("STATE_TRUTH", "STATE_EST", "CLEARANCE_TRUTH", "GUIDANCE", "CAS_STATUS",
-               "FLS_IMAGE"):
+               "FLS_IMAGE", "RUN_INFO"):
         sub = lc.subscribe(ch, state.handle)
         # LCM drops past 30 queued messages per subscription; a redraw takes longer than that
         # at 50 Hz under a fast replay

@@ -64,6 +64,7 @@ CHANNEL_TYPES: dict[str, str] = {
     "ATTITUDE": "attitude_sensor_t",
     "NAV_STATUS": "nav_status_t",
     "SIM_SILENT": "sim_silent_t",
+    "RUN_INFO": "run_info_t",
 }
 
 TYPE_NAMES = sorted(set(CHANNEL_TYPES.values()))

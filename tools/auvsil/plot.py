@@ -21,7 +21,10 @@ table and these plots on one page):
 A plot whose data is missing from the log is skipped. The scenario (terrain,
 waypoints, critical distance) comes from ``--scenario``, else from
 ``scenario.yaml`` beside the log when there is one; without it the bottom under
-the path is depth + true altitude from CLEARANCE_TRUTH.
+the path is depth + true altitude from CLEARANCE_TRUTH. Latitude and longitude (the top view's
+top and right axes) come from the log's own RUN_INFO (auvsil.run_info), not from the scenario:
+a run without a geographic origin has none; only a log written before RUN_INFO existed takes
+the scenario's origin.
 """
 
 from __future__ import annotations
@@ -96,6 +99,7 @@ class RunData:
                 keep = np.append(True, np.any(np.diff(ends[:, :2], axis=0) != 0, axis=1))
                 self.waypoints = ends[keep]
         self.start = (self.n[0], self.e[0]) if len(self.t) else None
+        self.run_info, self.origin = run_origin(log, scenario)
 
     def _mode_at(self, t):
         if not len(self.cas):
@@ -131,6 +135,23 @@ class RunData:
         m = self.cas.mode
         enter = np.flatnonzero((m == code) & np.append(True, m[1:] != m[:-1]))
         return self.cas.t_s[enter]
+
+
+def run_origin(log: Log, scenario=None):
+    """(RunInfo or None, (lat_deg, lon_deg) or None): the log's RUN_INFO and its origin; a log
+    without RUN_INFO (older than it) takes the scenario's origin. Inconsistent RUN_INFO messages
+    give no origin and a warning: the plots go on in metres."""
+    from .run_info import RunInfoError, read_run_info
+
+    try:
+        info = read_run_info(log)
+    except RunInfoError as e:
+        print(f"warning: {e}; no latitude and longitude in the plots", file=sys.stderr)
+        return None, None
+    if info is not None:
+        return info, info.origin
+    origin = getattr(scenario, "origin", None)
+    return None, (tuple(origin) if origin else None)
 
 
 def terrain_grids(scenario) -> tuple[Grid | None, Grid | None]:
@@ -189,7 +210,7 @@ def plot_top(rd: RunData, path: Path):
         ax.imshow(rgb, extent=g.extent, origin="upper", zorder=0)
         sm = plt.cm.ScalarMappable(cmap="gist_earth",
                                    norm=plt.Normalize(np.nanmin(g.z), np.nanmax(g.z)))
-        geo = getattr(rd.scenario, "origin", None)  # room for the latitude axis
+        geo = rd.origin  # room for the latitude axis
         fig.colorbar(sm, ax=ax, shrink=0.7, label="bottom elevation [m]",
                      pad=0.16 if geo else 0.05)
         cs = ax.contour(g.east, g.north, z, levels=10, colors="k", linewidths=0.3, alpha=0.5)
@@ -252,9 +273,10 @@ def plot_top(rd: RunData, path: Path):
 
 
 def _geographic_axes(rd: RunData, ax):
-    """Latitude and longitude on the top and right axes of a scenario with an origin, along
-    the map's centre lines (the local transverse Mercator frame of auvsil.charts)."""
-    origin = getattr(rd.scenario, "origin", None)
+    """Latitude and longitude on the top and right axes of a run with a geographic origin (its
+    log's RUN_INFO), along the map's centre lines (the local transverse Mercator frame of
+    auvsil.charts)."""
+    origin = rd.origin
     if not origin:
         return
     from .charts import LocalFrame
@@ -287,7 +309,11 @@ def _geographic_axes(rd: RunData, ax):
 
 
 def _title(rd: RunData) -> str:
-    return rd.scenario.name if rd.scenario is not None else Path(rd.log.path).parent.name or "run"
+    if rd.scenario is not None:
+        return rd.scenario.name
+    if rd.run_info is not None and rd.run_info.scenario_name:
+        return rd.run_info.scenario_name
+    return Path(rd.log.path).parent.name or "run"
 
 
 def plot_lateral(rd: RunData, path: Path):

@@ -28,6 +28,7 @@ from .logs import Log
 PUBLISHERS = {
     "STATE_TRUTH": "plant",
     "CLEARANCE_TRUTH": "plant",
+    "RUN_INFO": "plant",
     "SONAR_RANGES": "sonar",
     "SONAR_TRUTH": "sonar",
     "FLS_IMAGE": "sonar",

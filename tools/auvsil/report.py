@@ -124,7 +124,7 @@ def write_run_report(run_dir, log_path=None, scenario=None, wall_time_s=None,
     if scenario is not None and not hasattr(scenario, "cas"):
         scenario = load_scenario(scenario)
     log = read_log(log_path)
-    m = with_origin(compute_metrics(log, scenario, wall_time_s, participants), scenario)
+    m = with_origin(compute_metrics(log, scenario, wall_time_s, participants), scenario, log)
     run_dir.mkdir(parents=True, exist_ok=True)
     (run_dir / "metrics.json").write_text(to_json(m) + "\n")
     written = make_plots(log, run_dir, scenario) if plots else {}
@@ -132,15 +132,36 @@ def write_run_report(run_dir, log_path=None, scenario=None, wall_time_s=None,
     return m
 
 
-def with_origin(metrics: dict, scenario) -> dict:
-    """Adds ``origin`` (lat_deg, lon_deg and the local frame, docs/charts.md) to the metrics
-    of a scenario that has one."""
-    origin = getattr(scenario, "origin", None)
-    if origin:
+def with_origin(metrics: dict, scenario, log: Log | None = None) -> dict:
+    """Adds ``origin`` (lat_deg, lon_deg and the local frame's PROJ string, docs/charts.md) to
+    the metrics of a run that has one. The origin is the log's own (``RUN_INFO``,
+    auvsil.run_info) when the log has it, and a given scenario must agree with it (else
+    ScenarioError: that scenario is not the one the run flew); a log written before RUN_INFO
+    existed takes the scenario's."""
+    from .run_info import RunInfoError, read_run_info
+
+    sc_origin = getattr(scenario, "origin", None)
+    try:
+        info = read_run_info(log) if log is not None else None
+    except RunInfoError as e:
+        raise LogError(str(e)) from None
+    if info is not None:
+        if scenario is not None and (tuple(sc_origin) if sc_origin else None) != info.origin:
+            def say(o):
+                return "none" if o is None else f"{o[0]!r}, {o[1]!r}"
+
+            raise ScenarioError(
+                f"{getattr(scenario, 'file', 'the scenario')}: origin {say(sc_origin)} is not "
+                f"the origin the run's log carries (RUN_INFO: {say(info.origin)}): not the "
+                "scenario this run flew")
+        if info.origin is not None:
+            metrics["origin"] = info.origin_dict()
+        return metrics
+    if sc_origin:
         from .charts import LocalFrame
 
-        metrics["origin"] = {"lat_deg": origin[0], "lon_deg": origin[1],
-                             "frame": LocalFrame(*origin).proj4}
+        metrics["origin"] = {"lat_deg": sc_origin[0], "lon_deg": sc_origin[1],
+                             "frame": LocalFrame(*sc_origin).proj4}
     return metrics
 
 
@@ -175,7 +196,8 @@ def main(argv=None) -> int:
                                  participants=parts)
         else:
             sc = load_scenario(a.scenario) if a.scenario else None
-            m = with_origin(compute_metrics(read_log(a.log), sc, a.wall_time, parts), sc)
+            log = read_log(a.log)
+            m = with_origin(compute_metrics(log, sc, a.wall_time, parts), sc, log)
     except (LogError, ScenarioError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2

@@ -126,7 +126,7 @@ def _vehicle_trace(go, fan):
 def build_figure(log, scenario=None):
     import plotly.graph_objects as go
 
-    from .plot import MODE_COLOURS, RunData
+    from .plot import MODE_COLOURS, RunData, _title
 
     rd = RunData(log, scenario)
     traces = []
@@ -192,9 +192,9 @@ def build_figure(log, scenario=None):
         big = max(span_x, span_y, 1.0)
         aspect = {"x": span_x / big, "y": span_y / big,
                   "z": min(1.0, max(0.1, VERTICAL_EXAGGERATION * span_z / big))}
-    title = rd.scenario.name if rd.scenario is not None else Path(log.path).parent.name
+    title = _title(rd)
     sub = f" (vertical x{VERTICAL_EXAGGERATION:g} at most)"
-    origin = getattr(rd.scenario, "origin", None)
+    origin = rd.origin  # the log's RUN_INFO (auvsil.plot.run_origin)
     if origin:
         sub += f"; origin {origin[0]:.5f}, {origin[1]:.5f} deg"
     fig.update_layout(
