@@ -461,6 +461,13 @@ CASES = [
     ("scenario-nan-value", scenario_case,
      {"yaml": [("altitude_m: 20.0", "altitude_m: .nan")]}, "fail",
      ["scen.yaml", "waypoints[0].altitude_m"]),
+    # the geographic origin (docs/charts.md): the plant would put it on RUN_INFO
+    ("scenario-origin-nan", scenario_case,
+     {"yaml": [("seed: 1", "seed: 1\norigin: {lat_deg: .nan, lon_deg: 5.0}")]}, "fail",
+     ["scen.yaml", "origin.lat_deg"]),
+    ("scenario-origin-out-of-range", scenario_case,
+     {"yaml": [("seed: 1", "seed: 1\norigin: {lat_deg: 60.0, lon_deg: 400.0}")]}, "fail",
+     ["scen.yaml", "origin.lon_deg", "outside the allowed range [-180, 360]"]),
     ("scenario-text-for-number", scenario_case,
      {"yaml": [("heading_deg: 0.0", "heading_deg: north")]}, "fail",
      ["scen.yaml", "start.heading_deg: must be a number"]),
