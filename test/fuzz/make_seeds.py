@@ -70,6 +70,9 @@ def yaml_seeds(out: Path) -> None:
         if b"lat_deg" in scenario.read_bytes():
             continue  # needs the Python tools to resolve it to metres first
         save(out / "yaml", b"\x05" + scenario.read_bytes())
+    # A scenario in metres with its geographic origin (what the plant puts on RUN_INFO).
+    save(out / "yaml", b"\x05" + (REPO / "config/scenarios/smoke_flat.yaml").read_bytes()
+         + b"origin: {lat_deg: 48.2389, lon_deg: -125.7833}\n")
     save(out / "yaml", b"\x06" + OPEN_LOOP)
 
 

@@ -8,6 +8,8 @@
   ``GridError`` naming the file and the line, or reads back the grid it still is.
 - ``auvsil.scenario.load_scenario``: a damaged scenario raises ``ScenarioError`` naming the
   file, or loads with every value in its documented range.
+- ``auvsil.run_info.read_run_info``: damaged RUN_INFO messages give no origin, an origin that
+  passes every check (finite, in range, its own frame), or ``RunInfoError``; nothing else.
 """
 
 from __future__ import annotations
@@ -504,3 +506,49 @@ def test_damaged_fault_scripts_name_the_file_or_give_checked_faults(tmp_path, fa
 def test_the_fault_script_property_saw_accepted_scripts():
     # runs after the property above (file order): both of its branches were taken
     assert any(n > 0 for n in ACCEPTED)
+
+
+# ---- RUN_INFO (auvsil.run_info) ------------------------------------------------------------
+
+
+def _run_info_bytes() -> bytes:
+    from auvsil.charts import LocalFrame
+
+    m = logs.lcm_type("run_info_t")()
+    m.scenario_name, m.seed, m.bottom_grid, m.ice_grid = "salish_chart", 1, "b.asc", ""
+    m.origin_kind, m.origin_lat_deg, m.origin_lon_deg = 1, 48.2389, -125.7833
+    m.frame_proj = LocalFrame(48.2389, -125.7833).proj4
+    return m.encode()
+
+
+RUN_INFO_BYTES = _run_info_bytes()
+
+
+@FAST
+@given(edits=st.lists(st.lists(st.tuples(st.integers(0, len(RUN_INFO_BYTES) - 1),
+                                         st.integers(0, 255)), max_size=4),
+                      min_size=1, max_size=3))
+def test_damaged_run_info_gives_a_checked_origin_or_none(tmp_path, edits):
+    from auvsil.charts import LocalFrame
+    from auvsil.run_info import RunInfoError, read_run_info
+
+    events = []
+    for k, msg_edits in enumerate(edits):
+        b = bytearray(RUN_INFO_BYTES)
+        for at, v in msg_edits:
+            b[at] = v
+        events.append(("RUN_INFO", bytes(b), 1000 + k))
+    p = tmp_path / "ri.lcmlog"
+    logs.write_log(p, events)
+    try:
+        info = read_run_info(p)
+    except RunInfoError as e:
+        assert "RUN_INFO changes within the log" in str(e)
+        return
+    if info is None or info.origin is None:
+        assert info is None or info.frame_proj is None
+        return
+    lat, lon = info.origin
+    assert math.isfinite(lat) and math.isfinite(lon)
+    assert -85.0 <= lat <= 85.0 and -180.0 <= lon <= 360.0
+    assert info.frame_proj == LocalFrame(lat, lon).proj4
