@@ -11,8 +11,9 @@ import subprocess
 import pytest
 from conftest import BIN, REPO
 
-# Channels only the harness may read: the simulation's truth.
-TRUTH = {"STATE_TRUTH", "SONAR_TRUTH", "CLEARANCE_TRUTH"}
+# Channels only the harness may read: the simulation's truth, and RUN_INFO (it names the
+# truth's terrain and ice grid files).
+TRUTH = {"STATE_TRUTH", "SONAR_TRUTH", "CLEARANCE_TRUTH", "RUN_INFO"}
 ALLOWED = {"gnc": {"STATE_TRUTH"}, "cas": set()}
 
 
@@ -70,3 +71,11 @@ def test_sonar_publishes_truth_apart_from_what_it_measures():
     # The measured message's type carries no label of what was hit.
     ranges_t = out.split("struct sonar_ranges_t", 1)[1].split("}", 1)[0]
     assert "_hit" not in ranges_t and "HIT_" not in ranges_t and "status" in ranges_t
+
+
+def test_the_plant_publishes_run_info_for_the_harness():
+    out = subprocess.run([BIN / "auvsil_plant", "--interface"], capture_output=True, text=True,
+                         timeout=10, check=True).stdout
+    pubs = out.split("\npublishes:\n", 1)[1].split("\ntypes", 1)[0]
+    assert re.search(r"^\s+RUN_INFO\s+run_info_t\s+0\.1 Hz\s", pubs, re.M), pubs
+    assert "struct run_info_t" in out and "origin_lat_deg" in out  # its fields' units
