@@ -147,6 +147,11 @@ def test_real_chart_flown_with_the_cas(tmp_path):
 
     log = read_log(out / "run.lcmlog")
     assert len(log["CAS_STATUS"]) > 100  # the CAS ran the whole way
+    from auvsil.run_info import read_run_info
+
+    info = read_run_info(log)  # the memq host publishes RUN_INFO too, every 10 s
+    assert info.origin == (48.2389, -125.7833) and m["origin"] == info.origin_dict()
+    assert info.n_messages == int(log["STATE_TRUTH"].t_s[-1] // 10) + 1
     truth = log["STATE_TRUTH"]
     assert truth.depth_m.max() - truth.depth_m.min() > 90.0  # it climbed with the bottom
     assert (out / "report.html").exists()
