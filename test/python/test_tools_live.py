@@ -73,3 +73,23 @@ def test_live_state_without_a_bus():
     assert out["state_channel"] == "STATE_TRUTH" and out["samples"] == 1
     assert out["last_north_m"] == 7.0 and out["bad"] == 1
     assert out["modes_seen"] == ["reflexive"] and s.mode_at == [2]
+
+
+def test_live_state_takes_the_origin_from_run_info():
+    from auvsil.charts import LocalFrame
+
+    s = live.LiveState()
+    m = logs.lcm_type("run_info_t")()
+    m.scenario_name, m.origin_kind = "salish_chart", 1
+    m.origin_lat_deg, m.origin_lon_deg = 48.2389, -125.7833
+    m.frame_proj = LocalFrame(48.2389, -125.7833).proj4
+    s.handle("RUN_INFO", m.encode())
+    assert s.summary()["origin"] == [48.2389, -125.7833]
+    assert s.summary()["scenario"] == "salish_chart" and s.bad == 0
+    m.origin_lat_deg = float("nan")  # refused: the last good origin stays
+    s.handle("RUN_INFO", m.encode())
+    assert s.bad == 1 and s.summary()["origin"] == [48.2389, -125.7833]
+    none = logs.lcm_type("run_info_t")()
+    none.scenario_name = "smoke_flat"
+    s.handle("RUN_INFO", none.encode())
+    assert s.summary()["origin"] is None and s.summary()["scenario"] == "smoke_flat"
