@@ -86,6 +86,18 @@ def test_the_log_alone_places_the_run_on_the_chart(salish_run):
     wp = yaml.safe_load((salish_run.parent / "scenario.yaml").read_text())["waypoints"][0]
     assert math.hypot(n - wp["north_m"], e - wp["east_m"]) < 0.01
 
+    # The same from the shell.
+    r = subprocess.run([str(REPO / ".venv" / "bin" / "python"), "-m", "auvsil.run_info",
+                        str(salish_run)], capture_output=True, text=True, env=ENV, timeout=60)
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout)
+    assert out["origin"] == info.origin_dict() and out["n_messages"] == 3
+    assert out["scenario_name"] == "salish_chart"
+    golden = REPO / "test" / "golden" / "smoke_flat_30s.lcmlog"  # older than RUN_INFO
+    r = subprocess.run([str(REPO / ".venv" / "bin" / "python"), "-m", "auvsil.run_info",
+                        str(golden)], capture_output=True, text=True, env=ENV, timeout=60)
+    assert r.returncode == 1 and "no valid RUN_INFO" in r.stderr
+
 
 @needs_bins
 def test_metrics_and_plots_take_the_origin_from_the_log(salish_run, tmp_path):

@@ -9,6 +9,9 @@ file names, and the scenario's ``origin`` with the PROJ string of its local fram
     if info and info.frame:                       # None: the run has no geographic origin
         lat, lon = info.frame.to_geographic(north_m, east_m)
 
+or from the shell, ``python -m auvsil.run_info LOG`` (JSON; exit 1 when the log has no
+RUN_INFO, 2 when it cannot be read or its RUN_INFO messages disagree).
+
 Every message is checked as the plant checks it before publishing it
 (common/runtime/src/run_info.cpp): a known ``origin_kind``, a finite origin in
 [-85, 85] x [-180, 360] deg, a ``frame_proj`` that is the origin's, and no origin with
@@ -18,10 +21,13 @@ messages disagree (two runs spliced, or a foreign publisher) raises :class:`RunI
 
 from __future__ import annotations
 
+import argparse
+import json
 import math
-from dataclasses import dataclass
+import sys
+from dataclasses import asdict, dataclass
 
-from .logs import Log, read_log
+from .logs import Log, LogError, read_log
 
 CHANNEL = "RUN_INFO"
 ORIGIN_NONE, ORIGIN_WGS84 = 0, 1
@@ -138,5 +144,29 @@ def run_info_problems(log) -> list[str]:
     return out
 
 
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m auvsil.run_info",
+                                 description="Print a run log's RUN_INFO (scenario, seed, grids, "
+                                             "geographic origin and local frame) as JSON.")
+    ap.add_argument("log", help="run log (lcm-logger format)")
+    a = ap.parse_args(argv)
+    try:
+        info = read_run_info(a.log)
+    except (LogError, RunInfoError) as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    if info is None:
+        print(f"error: {a.log}: no valid {CHANNEL} message (a log older than it, or a run "
+              "without the plant)", file=sys.stderr)
+        return 1
+    d = asdict(info)
+    d["origin"] = info.origin_dict()
+    print(json.dumps(d, indent=1))
+    return 0
+
+
 __all__ = ["CHANNEL", "ORIGIN_NONE", "ORIGIN_WGS84", "RunInfo", "RunInfoError",
-           "message_problem", "read_run_info", "run_info_problems"]
+           "main", "message_problem", "read_run_info", "run_info_problems"]
+
+if __name__ == "__main__":
+    sys.exit(main())
