@@ -114,6 +114,29 @@ def test_dropped_messages_do_not_stall_the_replay(tmp_path):
     assert "SONAR_RANGES:" in replay_log and "null messages" in replay_log
 
 
+def test_replay_into_gnc_on_aided_inertial_navigation(tmp_path):
+    """A 40 s lawnmower_ains run (the filter on IMU, DVL, depth and attitude messages):
+    gnc and the CAS driven from its log reproduce every output byte for byte, the filter's
+    NAV_STATUS included (gnc's interface is read in the scenario's navigation mode)."""
+    import yaml
+
+    src = REPO / "config" / "scenarios" / "lawnmower_ains.yaml"
+    doc = yaml.safe_load(src.read_text())
+    doc["terrain"]["bottom"] = str(src.parent / doc["terrain"]["bottom"])
+    doc["max_time_s"] = 40
+    scen = tmp_path / "lawnmower_ains.yaml"
+    scen.write_text(yaml.safe_dump(doc))
+    run = tmp_path / "run"
+    res = sil("run", scen, "--no-plots", "--out", run)
+    assert res.returncode == 0, res.stdout + res.stderr
+    out = tmp_path / "replay"
+    res = sil("replay-into", "gnc,cas", run / "run.lcmlog", "--scenario", scen, "--out", out)
+    assert res.returncode == 0, res.stdout + res.stderr
+    assert "result: identical (6 channels)" in res.stdout
+    for ch in ("STATE_EST", "NAV_STATUS", "ACTUATOR_CMD", "CAS_STATUS"):
+        assert f"  {ch} " in res.stdout, res.stdout
+
+
 def test_scenario_comes_from_the_run_folder(tmp_path):
     run = tmp_path / "run"
     run.mkdir()

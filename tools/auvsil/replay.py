@@ -325,13 +325,14 @@ class Interface:
     required: dict[str, float] = field(default_factory=dict)   # required inputs -> rate [Hz]
 
 
-def node_interface(bin_dir: Path, node: str) -> Interface:
-    """The channels a node binary publishes and requires, from its --interface."""
+def node_interface(bin_dir: Path, node: str, args: tuple[str, ...] = ()) -> Interface:
+    """The channels a node binary publishes and requires, from its --interface (with
+    ``args``, e.g. gnc's ``--navigation ains``)."""
     exe = Path(bin_dir) / f"auvsil_{node}"
     if not os.access(exe, os.X_OK):
         raise ReplayError(f"{exe} is missing (build the repo: tools/bootstrap.sh)")
     try:
-        res = subprocess.run([str(exe), "--interface"], capture_output=True, text=True,
+        res = subprocess.run([str(exe), *args, "--interface"], capture_output=True, text=True,
                              timeout=60)
     except subprocess.TimeoutExpired as e:
         raise ReplayError(f"{exe} --interface did not answer within 60 s") from e
@@ -404,6 +405,24 @@ def find_scenario(log_path: Path, given: str | None) -> tuple[Path, str]:
                       "naming one of config/scenarios/: give --scenario FILE")
 
 
+def _navigation(scenario: Path) -> str:
+    """The navigation gnc runs with for this scenario (gnc's navigation_mode_for): its
+    ``navigation`` key, its gnc block's navigation.mode, else config/gnc/gnc.yaml's."""
+    import yaml
+
+    try:
+        doc = yaml.safe_load(scenario.read_text()) or {}
+    except (OSError, yaml.YAMLError) as e:
+        raise ReplayError(f"{scenario}: not a readable YAML file: {e}") from e
+    if not isinstance(doc, dict):
+        raise ReplayError(f"{scenario}: a scenario must be a YAML map")
+    mode = doc.get("navigation") or ((doc.get("gnc") or {}).get("navigation") or {}).get("mode")
+    if mode is None:
+        gnc = yaml.safe_load((REPO / "config" / "gnc" / "gnc.yaml").read_text()) or {}
+        mode = (gnc.get("navigation") or {}).get("mode")
+    return mode or "ideal"
+
+
 def _cas_disabled(scenario: Path) -> bool:
     import yaml
 
@@ -433,7 +452,9 @@ def plan(log_path, nodes_text: str, bin_dir=None, scenario: str | None = None) -
         raise ReplayError(f"{log_path}: an empty log")
     sc, sc_from = find_scenario(log_path, scenario)
     bin_dir = Path(bin_dir) if bin_dir else default_bin()
-    every = {n: node_interface(bin_dir, n) for n in NODES}
+    # gnc's channels depend on its navigation (ains: the sensors in, NAV_STATUS out).
+    nav = ("--navigation", _navigation(sc))
+    every = {n: node_interface(bin_dir, n, nav if n == "gnc" else ()) for n in NODES}
     ifaces = {n: every[n] for n in nodes}
     notes = [f"scenario {sc} (from {sc_from})"]
     gnc_no_cas = "gnc" in nodes and (_cas_disabled(sc) or
