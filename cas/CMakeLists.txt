@@ -8,6 +8,7 @@ add_library(auvsil_cas_lib STATIC
   src/reflexive.cpp
   src/edge_follower.cpp
   src/waypoint_check.cpp
+  src/progress.cpp
   src/mode_logic.cpp
   src/cas.cpp)
 target_include_directories(auvsil_cas_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -127,6 +127,7 @@ CasOutput CollisionAvoidance::step(int64_t now_us, const VehicleState& state_in,
   out.ref.min_depth_m = z.min_depth;
   const unsigned faults = react_to_input_faults(t, state_in, guidance_in, s, g, frame, z, out.ref);
   transition(t, s, g, frame, z);
+  monitor_progress(t, s, g, z, out.ref);
   output(t, s, g, z, out.ref);
   if (skipped_waypoint_ >= 0 && skipped_waypoint_ == g.waypoint_index)
     out.ref.skip_waypoint_index = skipped_waypoint_;
@@ -294,15 +295,29 @@ void CollisionAvoidance::recover_or_hold(double t, unsigned hf, const GuidanceIn
                                          const Sensed& z, AutopilotRef& ref) {
   // Back to transit once every input is good and the sonar has been usable for the dwell;
   // after a navigation or guidance loss the watchdogs must also have been clear as long.
+  // The progress monitor's hold is never left (it ends the mission); an input fault that
+  // overrode it goes back to it.
   const bool sonar_only = reaction_ == Reaction::kSonarLost;
   const bool inputs_good = !nav_bad(hf) && !guidance_bad(hf) && !z.sonar_lost &&
                            usable_since_s_ >= 0.0 &&
                            t - usable_since_s_ >= p_.sonar_recover_dwell_s;
-  if (inputs_good && (sonar_only || health_.clear_for_s(t) >= p_.sonar_recover_dwell_s)) {
-    enter(Mode::kTransit, t, sonar_only ? "sonar recovered" : "inputs recovered");
-    reaction_ = Reaction::kNone;
-    return;
+  if (reaction_ != Reaction::kNoProgress && inputs_good &&
+      (sonar_only || health_.clear_for_s(t) >= p_.sonar_recover_dwell_s)) {
+    if (progress_.stage() == ProgressStage::kSafeHold) {
+      reaction_ = Reaction::kNoProgress;
+      hold_since_s_ = t;
+      enter(Mode::kSafeHold, t, progress_.reason());
+    } else {
+      enter(Mode::kTransit, t, sonar_only ? "sonar recovered" : "inputs recovered");
+      reaction_ = Reaction::kNone;
+      return;
+    }
   }
+  hold_output(t, g, z, ref);
+}
+
+void CollisionAvoidance::hold_output(double t, const GuidanceInput& g, const Sensed& z,
+                                     AutopilotRef& ref) {
   ref.speed_ref_mps = std::min(g.speed_ref_mps, p_.safe_speed_mps);
   ref.priority = Priority::kPitchYaw;
   if (reaction_ == Reaction::kNavLost) {
@@ -316,6 +331,8 @@ void CollisionAvoidance::recover_or_hold(double t, unsigned hf, const GuidanceIn
     ref.vertical = Vertical::kDepth;
     ref.depth_ref_m = hold_depth_;
     ref.pitch_ref_rad = 0.0;
+    if (reaction_ == Reaction::kNoProgress)
+      ref.abort_mission = t - hold_since_s_ >= p_.progress_hold_abort_s;
   }
   set_yaw(ref, hold_yaw_, false);
 }
@@ -410,6 +427,47 @@ void CollisionAvoidance::update_dwell_timers(double t, const VehicleState& s,
     obstacle_since_s_ = held_since(obstacle_ahead && !c.room_to_climb && c.reflexive_rejoin &&
                                        c.heading_along_leg && c.may_retrigger,
                                    obstacle_since_s_, t);
+  }
+}
+
+// ---- progress monitor (progress.hpp) -----------------------------------------------------------
+
+void CollisionAvoidance::monitor_progress(double t, const VehicleState& s, const GuidanceInput& g,
+                                          const Sensed& z, AutopilotRef& ref) {
+  ProgressInput in;
+  in.t_s = t;
+  in.north_m = s.north_m;
+  in.east_m = s.east_m;
+  in.yaw_unwrapped_rad = yaw_unwrapped_;
+  in.waypoint_index = g.waypoint_index;
+  in.waypoint_north_m = g.leg_end_north_m;
+  in.waypoint_east_m = g.leg_end_east_m;
+  in.mission_complete = g.mission_complete;
+  in.mode = mode_;
+  switch (progress_.update(in, p_)) {
+    case ProgressStage::kNone:
+      break;
+    case ProgressStage::kOtherSide:
+      // Round the obstacle the other way: the follower restarts with the side swapped.
+      edge_.start(edge_.side() == Side::kPort ? Side::kStarboard : Side::kPort, g, t, p_, speed(s));
+      unreachable_.start(g);
+      reason_ = progress_.reason();
+      break;
+    case ProgressStage::kSkipWaypoint:
+      // Ch. 13's path: gnc skips the waypoint while it is the active one (step()).
+      skipped_waypoint_ = g.waypoint_index;
+      reason_ = progress_.reason();
+      break;
+    case ProgressStage::kSafeHold:
+      edge_.stop();
+      reflexive_.cancel();
+      reaction_ = Reaction::kNoProgress;
+      hold_since_s_ = t;
+      hold_yaw_ = last_yaw_out_;
+      hold_depth_ = std::max(s.depth_m, z.min_depth);
+      enter(Mode::kSafeHold, t, progress_.reason());
+      hold_output(t, g, z, ref);
+      break;
   }
 }
 
@@ -547,9 +605,15 @@ void CollisionAvoidance::fill_status(CasOutput& out, const Sensed& z, unsigned h
   st.sonar_valid = z.m.usable;
   st.input_faults = input_fault_names(hf);
   st.rejected_inputs = health_.rejected();
+  st.progress_stage = static_cast<int8_t>(progress_.stage());
+  st.progress_escalations = progress_.escalations();
+  st.progress_reason = progress_.reason();
+  st.progress_stall_s = progress_.stall_s();
+  st.progress_winding_turns = progress_.winding_turns();
   if (mode_ == Mode::kSafeHold) {
     st.reaction = reaction_ == Reaction::kNavLost        ? "nav_lost_hold"
                   : reaction_ == Reaction::kGuidanceLost ? "guidance_lost_hold"
+                  : reaction_ == Reaction::kNoProgress   ? "no_progress_hold"
                                                          : "sonar_lost_hold";
     if (out.ref.abort_mission) st.reaction = "mission_abort";
   } else if (hold_depth_alt_m_ >= 0.0 && mode_ == Mode::kTransit) {

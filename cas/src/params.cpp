@@ -120,6 +120,12 @@ void CasParams::validate() const {
   for (double v : fls_mount_body_m) check("fls_mount_body_m", v, -20.0, 20.0);
   check_deg("fls_beam_across_deg", fls_beam_across_rad, 0.0, pi / 2);
   check("unreachable_winding_turns", unreachable_winding_turns, 0.25, 100.0);
+  check("progress_gain_m", progress_gain_m, 1.0, 1000.0);
+  check("progress_window_s", progress_window_s, 10.0, 1e5);
+  check("progress_max_winding_turns", progress_max_winding_turns, 0.5, 100.0);
+  check("progress_max_mode_time_s", progress_max_mode_time_s, 10.0, 1e5);
+  check("progress_recover_m", progress_recover_m, 1.0, 1e4);
+  check("progress_hold_abort_s", progress_hold_abort_s, 0.0, 3600.0);
 }
 #undef CAS_TABLE_11_1
 

@@ -143,6 +143,13 @@ const std::vector<Key>& keys() {
       CAS_D(nav_lost_abort_s),
       CAS_D(max_valid_range_m),
       CAS_D(unreachable_winding_turns),
+      CAS_B(progress_monitor),
+      CAS_D(progress_gain_m),
+      CAS_D(progress_window_s),
+      CAS_D(progress_max_winding_turns),
+      CAS_D(progress_max_mode_time_s),
+      CAS_D(progress_recover_m),
+      CAS_D(progress_hold_abort_s),
   };
   return k;
 }

@@ -5,6 +5,7 @@ add_executable(test_cas
   test_edge.cpp
   test_modes.cpp
   test_mode_logic.cpp
+  test_progress.cpp
   test_params.cpp
   test_params_defaults.cpp
   test_noise_robustness.cpp)

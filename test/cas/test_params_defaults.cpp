@@ -120,6 +120,13 @@ const std::vector<Field>& fields() {
       CAS_F(nav_lost_abort_s),
       CAS_F(max_valid_range_m),
       CAS_F(unreachable_winding_turns),
+      CAS_F(progress_monitor),
+      CAS_F(progress_gain_m),
+      CAS_F(progress_window_s),
+      CAS_F(progress_max_winding_turns),
+      CAS_F(progress_max_mode_time_s),
+      CAS_F(progress_recover_m),
+      CAS_F(progress_hold_abort_s),
       CAS_F(max_extra_loops),
   };
   return f;
@@ -142,6 +149,7 @@ const std::set<std::string> kThesisDefaults = {
     "ice_confirm_scans",             // 1: the first scan sets the ice depth
     "ice_provisional_max_roll_deg",  // 0: no provisional ice depth
     "echo_confirm_window",           // 1: no ping-to-ping confirmation
+    "progress_monitor",              // false: no progress monitor (issue 14)
 };
 
 const Field* field(const std::string& key) {

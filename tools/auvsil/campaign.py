@@ -27,7 +27,9 @@ inside the critical distance). The Markdown table (printed; written as a page wi
 ``--table``) gives per family: runs, strict successes, contacts, runs inside the critical
 distance, least clearance to the bottom and to the ice, mean reflexive and edge-follow
 counts (mode entries), mean horizontal path length over route length (route: the legs from
-the start through the waypoints), failure reasons counted (the run's ``stop_reason``, or
+the start through the waypoints), the runs in which a waypoint was declared unreachable
+(skipped; a skipped last waypoint ends the mission as completed), the mean progress-monitor
+escalations, failure reasons counted (the run's ``stop_reason``, or
 "inside critical" for a run that completed but came too close) and the seeds that failed.
 ``DIR/campaign.json`` records the commit (``+dirty`` when the tree had changes), the seed set
 and the command; ``--from DIR`` rebuilds the table from a campaign's folder without running.
@@ -201,6 +203,10 @@ def rows_from(out, names) -> list[dict]:
             "mean_reflexive": _mean(m.get("reflexive_count") for m in ms),
             "mean_edge_follow": _mean(m.get("edge_follow_count") for m in ms),
             "path_over_route": _mean(ratios),
+            # Runs whose CAS declared a waypoint unreachable (ch. 13 or the progress monitor):
+            # every family is passable, so such a run "completed" without reaching it.
+            "skipped_runs": sum(bool(m.get("skipped_waypoints")) for m in ms),
+            "mean_escalations": _mean(m.get("cas_progress_escalations", 0) for m in ms),
             "reasons": dict(sorted(reasons.items(), key=lambda kv: (-kv[1], kv[0]))),
             "failed_seeds": [r.get("seed") for r in runs if not success(r)],
         })
@@ -214,15 +220,17 @@ def _f(v, fmt="{:.1f}"):
 def table(rows) -> str:
     lines = ["| family | runs | strict successes | contacts | inside critical | "
              "least clearance bottom [m] | least clearance ice [m] | mean reflexive | "
-             "mean edge follow | path / route | failure reasons | seeds that failed |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "mean edge follow | path / route | runs with a waypoint skipped | "
+             "mean progress escalations | failure reasons | seeds that failed |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         reasons = ", ".join(f"{k} x{v}" for k, v in r["reasons"].items()) or "-"
         lines.append(
             f"| {r['family']} | {r['runs']} | {r['strict_success']} | {r['contact']} | "
             f"{r['inside_critical']} | {_f(r['least_bottom_m'])} | {_f(r['least_ice_m'])} | "
             f"{_f(r['mean_reflexive'])} | {_f(r['mean_edge_follow'])} | "
-            f"{_f(r['path_over_route'], '{:.2f}')} | {reasons} | "
+            f"{_f(r['path_over_route'], '{:.2f}')} | {r.get('skipped_runs', 0)} | "
+            f"{_f(r.get('mean_escalations'))} | {reasons} | "
             f"{', '.join(map(str, r['failed_seeds'])) or '-'} |")
     tot = sum(r["runs"] for r in rows)
     good = sum(r["strict_success"] for r in rows)
@@ -256,10 +264,13 @@ def document(rows, meta: dict, table_path) -> str:
         "`min_clearance_bottom_m` and `min_clearance_ice_m` (\"-\": no ice); reflexive and "
         "edge-follow counts are CAS mode entries per run; *path / route* the mean "
         "`path_length_horizontal_m` over the route's length (legs from the start through the "
-        "waypoints); *failure reasons* the run's `stop_reason` (`max_time_s`: the mission did "
-        "not end in time; a contact's reason) or *inside critical* for a run that completed "
-        "but came too close. The failures are the CAS's as it stands: nothing here was tuned "
-        "on them.\n")
+        "waypoints); *runs with a waypoint skipped* runs in which the CAS declared a waypoint "
+        "unreachable (ch. 13 or the progress monitor; a skipped last waypoint ends the mission "
+        "as completed, though every case is passable); *mean progress escalations* "
+        "`cas_progress_escalations` per run; *failure reasons* the run's `stop_reason` "
+        "(`max_time_s`: the mission did not end in time; a contact's reason) or *inside "
+        "critical* for a run that completed but came too close. The failures are the CAS's "
+        "as it stands: nothing here was tuned on them.\n")
 
 
 def _config_note(meta) -> str:

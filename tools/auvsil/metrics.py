@@ -91,6 +91,14 @@ cas_reaction_time_s, cas_reactions, cas_reaction_count
 cas_rejected_inputs
     Largest ``CAS_STATUS.rejected_inputs`` (input messages the CAS refused).
 
+Progress monitor (docs/cas.md "Progress monitor"):
+
+cas_progress_escalations, cas_progress_stage_max, cas_progress_events
+    Largest ``CAS_STATUS.progress_escalations`` (escalations of the monitor); the highest
+    ``progress_stage`` reached (0 none, 1 other side, 2 waypoint skipped, 3 safe hold); each
+    escalation as ``{t_s, stage, reason}`` (stage by name: other_side, skip_waypoint,
+    safe_hold).
+
 Extra keys: ``critical_distance_m``, ``contact`` (none/bottom/ice/surface, the
 first contact) and ``first_contact_s``, ``min_clearance_t_s``,
 ``min_clearance_bottom_m``, ``min_clearance_ice_m``, ``xte_time_s`` and
@@ -358,6 +366,7 @@ def compute_metrics(log, scenario=None, wall_time_s: float | None = None,
     m["edge_follow_count"] = int(s("edge_follow_count").max()) if len(cas) else 0
 
     m.update(_fault_metrics(log, t_end, s_t, s))
+    m.update(_progress_metrics(cas, s_t, s))
 
     # --- extras -----------------------------------------------------------------
     m["critical_distance_m"] = crit
@@ -606,6 +615,25 @@ def _fault_metrics(log: Log, t_end: float, s_t, s) -> dict:
     m["cas_reaction_time_s"] = reaction_s
     m["cas_reactions"] = reactions
     m["cas_reaction_count"] = len(reactions)
+    return m
+
+
+PROGRESS_STAGE_NAMES = {0: "none", 1: "other_side", 2: "skip_waypoint", 3: "safe_hold"}
+
+
+def _progress_metrics(cas_ch, s_t, s) -> dict:
+    """The CAS's progress monitor (docs/cas.md "Progress monitor"): escalations and stages."""
+    m: dict = {"cas_progress_escalations": 0, "cas_progress_stage_max": 0,
+               "cas_progress_events": []}
+    if not len(cas_ch) or "progress_escalations" not in cas_ch.fields:
+        return m
+    count, stage, why = s("progress_escalations"), s("progress_stage"), s("progress_reason")
+    m["cas_progress_escalations"] = int(np.max(count))
+    m["cas_progress_stage_max"] = int(np.max(stage))
+    rises = np.flatnonzero(np.diff(count, prepend=0) > 0)
+    m["cas_progress_events"] = [
+        {"t_s": float(s_t[i]), "stage": PROGRESS_STAGE_NAMES.get(int(stage[i]), str(stage[i])),
+         "reason": str(why[i])} for i in rises]
     return m
 
 

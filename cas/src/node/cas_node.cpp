@@ -156,10 +156,20 @@ class CasNode : public runtime::NodeBase {
     m.input_faults = st.input_faults;
     m.reaction = st.reaction;
     m.rejected_inputs = st.rejected_inputs;
+    m.progress_stage = st.progress_stage;
+    m.progress_escalations = st.progress_escalations;
+    m.progress_reason = st.progress_reason;
+    m.progress_stall_s = st.progress_stall_s;
+    m.progress_winding_turns = st.progress_winding_turns;
     if (st.reaction != last_reaction_) {
       std::fprintf(stderr, "[cas] t=%.2f s: fail-safe reaction '%s' (input faults '%s'): %s\n",
                    ctx.t_s(), st.reaction.c_str(), st.input_faults.c_str(), st.reason.c_str());
       last_reaction_ = st.reaction;
+    }
+    if (st.progress_escalations != last_escalations_) {
+      std::fprintf(stderr, "[cas] t=%.2f s: progress stage %d: %s\n", ctx.t_s(),
+                   static_cast<int>(st.progress_stage), st.progress_reason.c_str());
+      last_escalations_ = st.progress_escalations;
     }
     status_->publish(m);
   }
@@ -184,6 +194,7 @@ class CasNode : public runtime::NodeBase {
   runtime::Output<cas_status_t>* status_;
   std::unique_ptr<cas::CollisionAvoidance> cas_;
   std::string last_reaction_;
+  int32_t last_escalations_ = 0;
 };
 
 }  // namespace

@@ -50,6 +50,13 @@
 // depth limit). It leaves safe_hold after sonar_recover_dwell_s of usable frames.
 // Invalid state or guidance (non-finite fields): the last good one is used; with none yet
 // the CAS is in safe_hold holding depth.
+//
+// Progress monitor (progress.hpp, issue 14; progress_monitor in cas.yaml): after the
+// transitions, a stall (no progress towards the active waypoint, an orbit in edge following,
+// too long in one avoidance mode) escalates: 1 the edge follower to the other side, 2 the
+// waypoint declared unreachable (the skip of ch. 13), 3 safe_hold (reaction no_progress_hold:
+// level, the depth held below the depth limit, the heading held, safe speed), the mission
+// aborted after progress_hold_abort_s. CAS_STATUS.progress_stage reports the stage.
 #pragma once
 
 #include <optional>
@@ -61,6 +68,7 @@
 #include "auvsil/cas/ice_detection.hpp"
 #include "auvsil/cas/mode_logic.hpp"
 #include "auvsil/cas/params.hpp"
+#include "auvsil/cas/progress.hpp"
 #include "auvsil/cas/reflexive.hpp"
 #include "auvsil/cas/sonar.hpp"
 #include "auvsil/cas/types.hpp"
@@ -87,12 +95,14 @@ class CollisionAvoidance {
   const IceDetector& ice() const { return ice_; }
   const ReflexiveManoeuvre& reflexive() const { return reflexive_; }
   const EdgeFollower& edge() const { return edge_; }
+  const ProgressMonitor& progress() const { return progress_; }
   double yaw_unwrapped_rad() const { return yaw_unwrapped_; }
 
  private:
   // Fail-safe reaction in force while mode_ is kSafeHold (docs/faults.md); the
   // lower the value, the more serious (kNone aside).
-  enum class Reaction { kNone, kNavLost, kGuidanceLost, kSonarLost };
+  // kNoProgress: the progress monitor's stage 3 (any input fault overrides it).
+  enum class Reaction { kNone, kNavLost, kGuidanceLost, kSonarLost, kNoProgress };
   // What the sonar gives this step (sense).
   struct Sensed {
     SonarMeasurements m;                // echo-confirmed and validated (sonar.hpp)
@@ -133,6 +143,8 @@ class CollisionAvoidance {
   // In safe_hold: back to transit once the inputs recovered, else the hold's output.
   void recover_or_hold(double t_s, unsigned faults, const GuidanceInput& g, const Sensed& z,
                        AutopilotRef& ref);
+  // The references of the hold in force (reaction_).
+  void hold_output(double t_s, const GuidanceInput& g, const Sensed& z, AutopilotRef& ref);
   void track_altimeter_loss(unsigned faults, const VehicleState& s);
   // ---- transition ----
   // Triggers 10.2.1-10.2.3; cases 1-2 only once held over trigger_confirm_frames frames.
@@ -142,6 +154,9 @@ class CollisionAvoidance {
                                  Trigger trigger, const Sensed& z);
   void update_dwell_timers(double t_s, const VehicleState& s, const GuidanceInput& g,
                            const Sensed& z, const ModeConditions& c);
+  // ---- progress monitor (progress.hpp): escalation stages 1-3 ----
+  void monitor_progress(double t_s, const VehicleState& s, const GuidanceInput& g, const Sensed& z,
+                        AutopilotRef& ref);
   // ---- output: one per mode (cas.hpp's header comment) ----
   void output_transit(const GuidanceInput& g, const Sensed& z, AutopilotRef& ref);
   void output_depth_limit(const GuidanceInput& g, const Sensed& z, AutopilotRef& ref);
@@ -173,6 +188,7 @@ class CollisionAvoidance {
   ReflexiveManoeuvre reflexive_;
   EdgeFollower edge_;
   UnreachableWaypointCheck unreachable_;
+  ProgressMonitor progress_;
 
   InputHealth health_;
   Reaction reaction_ = Reaction::kNone;

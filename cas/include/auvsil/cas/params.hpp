@@ -166,6 +166,32 @@ struct CasParams {
   // ---- waypoint inside an obstacle (ch. 13) ---------------------------------
   double unreachable_winding_turns = 1.0;  // edge following round the waypoint this many turns
 
+  // ---- progress monitor (issue 14, progress.hpp; not in the thesis) --------------------
+  // The thesis has no monitor (false, the unit tests' default); cas.yaml switches it on.
+  bool progress_monitor = false;
+  // A new least distance to the active waypoint this much below the one counted last is
+  // progress: about two turning radii (u / max_yaw_rate = 21.6 m at 2.05 m/s), the span of
+  // distances an orbit in place sweeps, so circling never counts and drifting in a current
+  // (<= 0.35 m/s) takes 2 min per count.
+  double progress_gain_m = 40.0;
+  // No progress this long: escalate. Longer than the longest detour the CAS is built to fly
+  // away from the waypoint and back: out of a 250 m deep bay and round its wall (~700 m,
+  // 340 s at 2.05 m/s) or along a 280 m ridge to its end and back (~420 m) with the manoeuvres.
+  double progress_window_s = 480.0;
+  // Net heading turns in one edge follow without progress: an orbit. Above ch. 13's 1 turn of
+  // the bearing (a waypoint inside the obstacle is declared by that check first); going round
+  // a convex obstacle to its far side turns about half a turn, with progress all along.
+  double progress_max_winding_turns = 1.25;
+  // One avoidance mode (edge_follow, reflexive, depth_limit) held this long: escalate, even
+  // with progress (an edge of more than ~1.8 km at 2.05 m/s).
+  double progress_max_mode_time_s = 900.0;
+  // This much closer to the waypoint than at the last escalation: back to stage 0 (two sonar
+  // ranges, 2 x 50 m).
+  double progress_recover_m = 100.0;
+  // Stage 3 holds level at depth, slow, this long, then aborts the mission (as
+  // nav_lost_abort_s: 20 m at safe_speed_mps, inside the 50 m the FLS saw ahead).
+  double progress_hold_abort_s = 20.0;
+
   // Pitch radius of eq. 10.2.1: the turn radius at full pitch rate, u/q_max, plus the
   // distance run while the pitch rate builds up from the worst case, u * lag (10.2.1).
   double pitch_radius_m(double speed_mps) const;

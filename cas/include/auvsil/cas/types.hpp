@@ -104,6 +104,13 @@ struct CasStatus {
   std::string input_faults;  // what the watchdogs see wrong (health.hpp), "" = none
   std::string reaction;      // the fail-safe reaction in force, "" = none
   int32_t rejected_inputs = 0;
+  // Progress monitor (progress.hpp): stage in force (0-3), escalations so far, why the last
+  // one, seconds since the last progress, heading turns in this edge follow since then.
+  int8_t progress_stage = 0;
+  int32_t progress_escalations = 0;
+  std::string progress_reason;
+  double progress_stall_s = 0.0;
+  double progress_winding_turns = 0.0;
 };
 
 // Every field the CAS uses is finite (cas.cpp).
