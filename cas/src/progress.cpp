@@ -38,6 +38,8 @@ double ProgressMonitor::winding_turns() const {
 void ProgressMonitor::new_leg(const ProgressInput& in, double d) {
   active_ = true;
   index_ = in.waypoint_index;
+  wp_north_m_ = in.waypoint_north_m;
+  wp_east_m_ = in.waypoint_east_m;
   mode_ = in.mode;
   progress_t_ = mode_t_ = in.t_s;
   counted_m_ = best_m_ = escalated_m_ = d;
@@ -82,11 +84,16 @@ ProgressStage ProgressMonitor::update(const ProgressInput& in, const CasParams& 
     return ProgressStage::kNone;
   }
   const double d = std::hypot(in.waypoint_north_m - in.north_m, in.waypoint_east_m - in.east_m);
-  if (!active_ || in.waypoint_index != index_) {
+  // A new leg: another waypoint, or the same index at another place (the first GUIDANCE of a
+  // run is a neutral message with the leg at the origin).
+  const bool moved =
+      std::hypot(in.waypoint_north_m - wp_north_m_, in.waypoint_east_m - wp_east_m_) > 1.0;
+  if (!active_ || in.waypoint_index != index_ || moved) {
     // A waypoint reached (or skipped by ch. 13's check) is progress; after the monitor's own
     // skip the stage is kept: the next leg has to show progress.
     const bool own_skip = active_ && index_ == skipped_index_;
-    if (active_ && !own_skip && stage_ != ProgressStage::kNone &&
+    const bool same_waypoint = active_ && in.waypoint_index == index_;
+    if (active_ && !own_skip && !same_waypoint && stage_ != ProgressStage::kNone &&
         stage_ != ProgressStage::kSafeHold) {
       stage_ = ProgressStage::kNone;
       reason_ = "progress: waypoint " + std::to_string(index_) + " passed";

@@ -93,9 +93,10 @@ cas_rejected_inputs
 
 Progress monitor (docs/cas.md "Progress monitor"):
 
-cas_progress_escalations, cas_progress_stage_max, cas_progress_events
+cas_progress_escalations, cas_progress_stage_max, cas_progress_stall_max_s, cas_progress_events
     Largest ``CAS_STATUS.progress_escalations`` (escalations of the monitor); the highest
-    ``progress_stage`` reached (0 none, 1 other side, 2 waypoint skipped, 3 safe hold); each
+    ``progress_stage`` reached (0 none, 1 other side, 2 waypoint skipped, 3 safe hold); the
+    longest time without progress (largest ``progress_stall_s``, s); each
     escalation as ``{t_s, stage, reason}`` (stage by name: other_side, skip_waypoint,
     safe_hold).
 
@@ -624,12 +625,13 @@ PROGRESS_STAGE_NAMES = {0: "none", 1: "other_side", 2: "skip_waypoint", 3: "safe
 def _progress_metrics(cas_ch, s_t, s) -> dict:
     """The CAS's progress monitor (docs/cas.md "Progress monitor"): escalations and stages."""
     m: dict = {"cas_progress_escalations": 0, "cas_progress_stage_max": 0,
-               "cas_progress_events": []}
+               "cas_progress_stall_max_s": 0.0, "cas_progress_events": []}
     if not len(cas_ch) or "progress_escalations" not in cas_ch.fields:
         return m
     count, stage, why = s("progress_escalations"), s("progress_stage"), s("progress_reason")
     m["cas_progress_escalations"] = int(np.max(count))
     m["cas_progress_stage_max"] = int(np.max(stage))
+    m["cas_progress_stall_max_s"] = float(np.max(s("progress_stall_s")))
     rises = np.flatnonzero(np.diff(count, prepend=0) > 0)
     m["cas_progress_events"] = [
         {"t_s": float(s_t[i]), "stage": PROGRESS_STAGE_NAMES.get(int(stage[i]), str(stage[i])),

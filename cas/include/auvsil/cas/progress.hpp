@@ -76,6 +76,7 @@ class ProgressMonitor {
   bool have_t_ = false;
   double t_ = 0.0;
   int32_t index_ = -1;
+  double wp_north_m_ = 0.0, wp_east_m_ = 0.0;  // the watched waypoint
   Mode mode_ = Mode::kTransit;
   double progress_t_ = 0.0;   // time of the last progress (or leg start, escalation)
   double mode_t_ = 0.0;       // start of the mode (or the last escalation)
