@@ -394,6 +394,14 @@ def plot_timeseries(rd: RunData, path: Path):
     if len(rd.cas):
         ax.step(rd.cas.t_s, rd.cas.mode, where="post", color="k")
         ax.set_yticks(list(MODE_NAMES), list(MODE_NAMES.values()), fontsize=8)
+        if "progress_escalations" in rd.cas.fields:  # the progress monitor (docs/cas.md)
+            rise = np.flatnonzero(np.diff(rd.cas.progress_escalations, prepend=0) > 0)
+            for k, i in enumerate(rise):
+                ax.axvline(rd.cas.t_s[i], color="m", ls=":", lw=1.2,
+                           label="progress escalation" if k == 0 else None)
+                ax.annotate(f"P{int(rd.cas.progress_stage[i])}", (rd.cas.t_s[i], 5.0),
+                            xytext=(3, -10), textcoords="offset points", color="m",
+                            fontsize=8, weight="bold")
     ax.set_ylabel("CAS mode")
     ax.set_xlabel("time [s]")
     for ax in axes:
