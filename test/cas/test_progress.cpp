@@ -89,15 +89,15 @@ TEST(ProgressMonitor, OffNeverEscalates) {
 }
 
 TEST(ProgressMonitor, LongEdgeFollowRoundABigIsletDoesNotEscalate) {
-  // Islet of radius 600 m centred 650 m ahead on the route, waypoint at 1,600 m behind it:
-  // half way round at 20 m (1,948 m, 950 s, longer than the 900 s window), then on to it.
+  // Islet of radius 800 m centred 850 m ahead on the route, waypoint at 2,000 m behind it:
+  // half way round at 20 m (2,576 m, 1,257 s, longer than the 1,200 s window), then on to it.
   const CasParams p = on();
   ProgressMonitor m;
-  const double cn = 650.0, radius = 620.0, w = kU / radius;
+  const double cn = 850.0, radius = 820.0, w = kU / radius;
   double t = 0.0, n = 0.0, e = 0.0, yaw = 0.0;
   int escalations = 0;
   for (; n < cn - radius; t += kDt, n += kU * kDt)  // transit up to the islet
-    escalations += m.update(at(t, n, e, yaw, Mode::kTransit, 0, 1600.0), p) != ProgressStage::kNone;
+    escalations += m.update(at(t, n, e, yaw, Mode::kTransit, 0, 2000.0), p) != ProgressStage::kNone;
   const double t_edge = t;
   for (double a = 0.0; a <= kPi; a += w * kDt, t += kDt) {
     // Round its east side: heading east at its south point, north abeam its centre, west at
@@ -106,14 +106,14 @@ TEST(ProgressMonitor, LongEdgeFollowRoundABigIsletDoesNotEscalate) {
     e = radius * std::sin(a);
     yaw = kPi / 2.0 - a;
     escalations +=
-        m.update(at(t, n, e, yaw, Mode::kEdgeFollow, 0, 1600.0), p) != ProgressStage::kNone;
+        m.update(at(t, n, e, yaw, Mode::kEdgeFollow, 0, 2000.0), p) != ProgressStage::kNone;
   }
   EXPECT_GT(t - t_edge, p.progress_window_s);  // longer than the window, yet no stall
-  EXPECT_LT(m.stall_s(), 120.0);               // slowest at the ends of the half circle
+  EXPECT_LT(m.stall_s(), 200.0);               // slowest at the ends of the half circle
   EXPECT_LT(t - t_edge, p.progress_max_mode_time_s);
-  for (n = cn + radius; n < 1599.0; t += kDt, n += kU * kDt)
+  for (n = cn + radius; n < 1999.0; t += kDt, n += kU * kDt)
     escalations +=
-        m.update(at(t, n, 0.0, 0.0, Mode::kTransit, 0, 1600.0), p) != ProgressStage::kNone;
+        m.update(at(t, n, 0.0, 0.0, Mode::kTransit, 0, 2000.0), p) != ProgressStage::kNone;
   EXPECT_EQ(escalations, 0);
   EXPECT_EQ(m.stage(), ProgressStage::kNone);
   EXPECT_EQ(m.escalations(), 0);
@@ -149,7 +149,7 @@ TEST(ProgressMonitor, SidewaysAlongARidgeStallsAfterTheWindow) {
   const CasParams p = on();
   ProgressMonitor m;
   std::vector<Escalation> esc;
-  for (double t = 0.0; t < 2000.0; t += kDt) {
+  for (double t = 0.0; t < 2600.0; t += kDt) {
     const ProgressStage s =
         m.update(at(t, 380.0, kU * t, kPi / 2.0, Mode::kEdgeFollow, 0, 800.0), p);
     if (s != ProgressStage::kNone) esc.push_back({t, s});
@@ -168,7 +168,7 @@ TEST(ProgressMonitor, NotEdgeFollowingGoesStraightToTheSkip) {
   const CasParams p = on();
   ProgressMonitor m;
   ProgressStage first = ProgressStage::kNone;
-  for (double t = 0.0; t < 1200.0 && first == ProgressStage::kNone; t += kDt) {
+  for (double t = 0.0; t < 2000.0 && first == ProgressStage::kNone; t += kDt) {
     const Mode mode = std::fmod(t, 60.0) < 40.0 ? Mode::kReflexive : Mode::kTransit;
     first = m.update(at(t, 300.0 + 10.0 * std::sin(t / 10.0), 0.0, 0.0, mode), p);
   }

@@ -176,16 +176,18 @@ struct CasParams {
   double progress_gain_m = 40.0;
   // No progress this long: escalate. Longer than the detours the CAS is built to fly away
   // from the waypoint and back: out of a 150-250 m deep bay and round its walls, along a
-  // 280 m ridge to its end and round. In the tuning campaign (seeds 1-3) such legitimate
-  // stretches lasted up to 656 s (dead_end), 496 s (ridge_high); an orbit is the winding's.
-  double progress_window_s = 900.0;
+  // 280 m ridge to its end and round, reflexive climbs up a wall before going round it. The
+  // longest legitimate stretches seen: 896 s (waypoint_in_obstacle, thesis 11.4 + ch. 13:
+  // five climbs, then round the block), 656 s (dead_end, tuning seeds); orbits are the
+  // winding's.
+  double progress_window_s = 1200.0;
   // Net heading turns in one edge follow without progress: an orbit. Above ch. 13's 1 turn of
   // the bearing (a waypoint inside the obstacle is declared by that check first); going round
   // a convex obstacle to its far side turns about half a turn, with progress all along.
   double progress_max_winding_turns = 1.25;
   // One avoidance mode (edge_follow, reflexive, depth_limit) held this long: escalate, even
-  // with progress (an edge of more than ~2.4 km at 2.05 m/s; longer than the window).
-  double progress_max_mode_time_s = 1200.0;
+  // with progress (an edge of more than ~3 km at 2.05 m/s; longer than the window).
+  double progress_max_mode_time_s = 1500.0;
   // This much closer to the waypoint than at the last escalation: back to stage 0 (two sonar
   // ranges, 2 x 50 m).
   double progress_recover_m = 100.0;
