@@ -128,7 +128,7 @@ unreachable_winding_turns: 1.0
 # 3 safe hold (level, depth held below the depth limit, slow), then the mission aborted.
 progress_monitor: true
 progress_gain_m: 40.0             # a new least distance to the waypoint this much lower is progress (~2 turning radii)
-progress_window_s: 1200.0         # no progress this long: escalate (legitimate stalls: up to 896 s, thesis 11.4 + ch. 13)
+progress_window_s: 1200.0         # no progress this long: escalate (legitimate stalls: up to 1,003 s, thesis 11.4 + ch. 13 under noise)
 progress_max_winding_turns: 1.25  # net heading turns in one edge follow without progress: orbiting (> ch. 13's 1 turn)
 progress_max_mode_time_s: 1500.0  # one avoidance mode this long: escalate (an edge of ~3 km)
 progress_recover_m: 100.0         # this much closer than at the last escalation: stage back to 0 (2 sonar ranges)

@@ -177,9 +177,9 @@ struct CasParams {
   // No progress this long: escalate. Longer than the detours the CAS is built to fly away
   // from the waypoint and back: out of a 150-250 m deep bay and round its walls, along a
   // 280 m ridge to its end and round, reflexive climbs up a wall before going round it. The
-  // longest legitimate stretches seen: 896 s (waypoint_in_obstacle, thesis 11.4 + ch. 13:
-  // five climbs, then round the block), 656 s (dead_end, tuning seeds); orbits are the
-  // winding's.
+  // longest legitimate stretches seen: 1,003 s (waypoint_in_obstacle, thesis 11.4 + ch. 13
+  // under realistic noise: five climbs, then round the block), 656 s (dead_end, tuning
+  // seeds); orbits are the winding's.
   double progress_window_s = 1200.0;
   // Net heading turns in one edge follow without progress: an orbit. Above ch. 13's 1 turn of
   // the bearing (a waypoint inside the obstacle is declared by that check first); going round
