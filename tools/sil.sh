@@ -94,15 +94,8 @@ elif key == "max_time_s":
 elif key == "cas_enabled":
     print("false" if (doc.get("cas") or {}).get("enabled", True) is False else "true")
 elif key == "navigation":
-    # as gnc decides (navigation_mode_for): the scenario's key, its gnc block, gnc.yaml
-    mode = doc.get("navigation") or ((doc.get("gnc") or {}).get("navigation") or {}).get("mode")
-    if mode is None:
-        try:
-            gnc = yaml.safe_load(open(sys.argv[3])) or {}
-            mode = (gnc.get("navigation") or {}).get("mode")
-        except Exception:  # noqa: BLE001
-            mode = None
-    print(mode or "ideal")
+    from auvsil.scenario import navigation_mode  # as gnc decides (navigation_mode_for)
+    print(navigation_mode(doc, sys.argv[3]))
 elif key == "geographic":
     items = [doc.get("start")] + list(doc.get("waypoints") or [])
     print("true" if any(isinstance(i, dict) and ("lat_deg" in i or "lon_deg" in i)

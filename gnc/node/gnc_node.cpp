@@ -421,6 +421,12 @@ class GncNode : public runtime::NodeBase {
     Eigen::Vector3d z = Eigen::Vector3d::Zero();
   };
 
+  // One DVL water-track ping waiting for the estimate of its step (the current estimate).
+  struct WaterPing {
+    int64_t valid_utime = 0;
+    Eigen::Vector3d velocity_body_mps = Eigen::Vector3d::Zero();
+  };
+
   void count(AidingResult r, int32_t& accepted) {
     if (r == AidingResult::kAccepted)
       ++accepted;
@@ -436,7 +442,6 @@ class GncNode : public runtime::NodeBase {
     for (const auto& m : dvl_->fresh()) {
       if (m.water_track_status == dvl_t::WATER_TRACK_VALID)
         water_track_.push_back({m.valid_utime,
-                                0,
                                 {m.water_velocity_body_mps[0], m.water_velocity_body_mps[1],
                                  m.water_velocity_body_mps[2]}});
       bottom_lock_ = m.status == dvl_t::STATUS_BOTTOM_LOCK;
@@ -514,8 +519,9 @@ class GncNode : public runtime::NodeBase {
     }
     NavState e = f.nav_state(0.0);
     // The current: the filter's velocity over ground against the water track's.
-    for (const Aiding& w : water_track_)
-      current_est_->update(1e-6 * static_cast<double>(w.valid_utime), e, w.z, dvl_position_body_m_);
+    for (const WaterPing& w : water_track_)
+      current_est_->update(1e-6 * static_cast<double>(w.valid_utime), e, w.velocity_body_mps,
+                           dvl_position_body_m_);
     water_track_.clear();
     const CurrentEstimate c = current_est_->at(f.state().t_s);
     current_valid_ = c.valid;
@@ -636,7 +642,7 @@ class GncNode : public runtime::NodeBase {
   runtime::Output<nav_status_t>* nav_status_ = nullptr;
   std::optional<Ains> ains_;
   std::vector<Aiding> pending_;
-  std::vector<Aiding> water_track_;  // DVL water-track pings for the current estimate
+  std::vector<WaterPing> water_track_;
   std::optional<CurrentEstimator> current_est_;
   Eigen::Vector3d dvl_position_body_m_ = Eigen::Vector3d::Zero();
   bool current_valid_ = false;

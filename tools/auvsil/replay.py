@@ -41,6 +41,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from . import fls, logs
+from .scenario import navigation_mode
 
 REPO = Path(__file__).resolve().parents[2]
 NODES = ("plant", "sonar", "gnc", "cas")
@@ -405,25 +406,8 @@ def find_scenario(log_path: Path, given: str | None) -> tuple[Path, str]:
                       "naming one of config/scenarios/: give --scenario FILE")
 
 
-def _navigation(scenario: Path) -> str:
-    """The navigation gnc runs with for this scenario (gnc's navigation_mode_for): its
-    ``navigation`` key, its gnc block's navigation.mode, else config/gnc/gnc.yaml's."""
-    import yaml
-
-    try:
-        doc = yaml.safe_load(scenario.read_text()) or {}
-    except (OSError, yaml.YAMLError) as e:
-        raise ReplayError(f"{scenario}: not a readable YAML file: {e}") from e
-    if not isinstance(doc, dict):
-        raise ReplayError(f"{scenario}: a scenario must be a YAML map")
-    mode = doc.get("navigation") or ((doc.get("gnc") or {}).get("navigation") or {}).get("mode")
-    if mode is None:
-        gnc = yaml.safe_load((REPO / "config" / "gnc" / "gnc.yaml").read_text()) or {}
-        mode = (gnc.get("navigation") or {}).get("mode")
-    return mode or "ideal"
-
-
-def _cas_disabled(scenario: Path) -> bool:
+def _scenario_doc(scenario: Path) -> dict:
+    """The scenario file's YAML map (ReplayError when it is not one)."""
     import yaml
 
     try:
@@ -432,7 +416,7 @@ def _cas_disabled(scenario: Path) -> bool:
         raise ReplayError(f"{scenario}: not a readable YAML file: {e}") from e
     if not isinstance(doc, dict):
         raise ReplayError(f"{scenario}: a scenario must be a YAML map")
-    return (doc.get("cas") or {}).get("enabled", True) is False
+    return doc
 
 
 def plan(log_path, nodes_text: str, bin_dir=None, scenario: str | None = None) -> dict:
@@ -453,11 +437,12 @@ def plan(log_path, nodes_text: str, bin_dir=None, scenario: str | None = None) -
     sc, sc_from = find_scenario(log_path, scenario)
     bin_dir = Path(bin_dir) if bin_dir else default_bin()
     # gnc's channels depend on its navigation (ains: the sensors in, NAV_STATUS out).
-    nav = ("--navigation", _navigation(sc))
+    doc = _scenario_doc(sc)
+    nav = ("--navigation", navigation_mode(doc, REPO / "config" / "gnc" / "gnc.yaml"))
     every = {n: node_interface(bin_dir, n, nav if n == "gnc" else ()) for n in NODES}
     ifaces = {n: every[n] for n in nodes}
     notes = [f"scenario {sc} (from {sc_from})"]
-    gnc_no_cas = "gnc" in nodes and (_cas_disabled(sc) or
+    gnc_no_cas = "gnc" in nodes and ((doc.get("cas") or {}).get("enabled", True) is False or
                                      ("cas" not in nodes and "AUTOPILOT_REF" not in log))
     if gnc_no_cas:
         notes.append("gnc runs with --no-cas (the scenario or the log has no CAS)")

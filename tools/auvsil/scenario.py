@@ -25,6 +25,20 @@ _TOP_KEYS = {"name", "description", "terrain", "start", "waypoints", "cas", "cur
              "sensor_profile", "navigation", "plant", "design_model", "model_error", "sonar",
              "gnc", "nav", "nav_sensors", "faults", "origin"}
 NAVIGATION_MODES = ("ideal", "ains")  # docs/navigation.md
+
+
+def navigation_mode(doc: dict, gnc_yaml) -> str:
+    """The navigation gnc flies a scenario's YAML map with (gnc's navigation_mode_for): its
+    ``navigation`` key, its gnc block's navigation.mode, else ``gnc_yaml``'s navigation.mode,
+    else ideal. An unreadable gnc.yaml counts as saying nothing (gnc itself refuses it)."""
+    mode = doc.get("navigation") or ((doc.get("gnc") or {}).get("navigation") or {}).get("mode")
+    if mode is None:
+        try:
+            gnc = yaml.safe_load(Path(gnc_yaml).read_text()) or {}
+            mode = (gnc.get("navigation") or {}).get("mode")
+        except Exception:  # noqa: BLE001
+            mode = None
+    return mode or "ideal"
 AUTOPILOTS = ("lq_rudder", "lq_torque_alloc", "lq_integral_roll", "feedback_linearization")
 PRIORITIES = ("roll", "pitch_yaw")
 SENSOR_PROFILES = ("config", "ideal", "mild", "fls", "realistic")  # sensors/src/sonar_config.cpp
